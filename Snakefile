@@ -1,0 +1,28 @@
+# vppdic workflow: raw/ (and synthetic scenes) -> ingest -> dic -> strain -> profiles
+#   -> stiffness -> models -> report.  Run: snakemake --cores 2
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "workflow/config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/synth.smk"
+include: "workflow/rules/ingest.smk"
+include: "workflow/rules/dic.smk"
+include: "workflow/rules/strain.smk"
+include: "workflow/rules/stiffness.smk"
+include: "workflow/rules/models.smk"
+include: "workflow/rules/report.smk"
+include: "workflow/rules/bench.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        ALL_TARGETS,

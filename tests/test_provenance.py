@@ -1,0 +1,55 @@
+import json
+
+import h5py
+import numpy as np
+import pytest
+import xarray as xr
+
+import vppdic
+from vppdic.io import atomic_path, read_provenance, sha256_file, write_dataset
+
+
+def test_provenance_roundtrip(tmp_path):
+    src = tmp_path / "in.bin"
+    src.write_bytes(b"abc")
+    ds = xr.Dataset({"load": ("t", np.arange(3.0), {"units": "N", "long_name": "load"})})
+    out = write_dataset(ds, tmp_path / "out.nc", config={"dic": {"subset_px": 25}}, inputs=[src])
+    prov = read_provenance(out)
+    assert prov["vppdic_version"] == vppdic.__version__
+    assert prov["config"] == {"dic": {"subset_px": 25}}
+    # sha256 of b"abc" is a published test vector
+    assert prov["input_sha256"][str(src)] == \
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+    assert sha256_file(src) == prov["input_sha256"][str(src)]
+    assert prov["created_utc"].endswith("+00:00")
+    back = xr.open_dataset(out, engine="h5netcdf")
+    np.testing.assert_array_equal(back["load"].values, [0, 1, 2])
+    with h5py.File(out) as fh:  # readable without xarray
+        assert json.loads(fh.attrs["config_json"])["dic"]["subset_px"] == 25
+
+
+def test_atomic_write_leaves_nothing_when_writer_raises(tmp_path):
+    target = tmp_path / "result.nc"
+    with pytest.raises(RuntimeError):
+        with atomic_path(target) as tmp:
+            tmp.write_bytes(b"half a file")
+            raise RuntimeError("crash mid-write")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_atomic_write_keeps_old_file_on_failure(tmp_path):
+    target = tmp_path / "result.txt"
+    target.write_text("good")
+    with pytest.raises(RuntimeError):
+        with atomic_path(target) as tmp:
+            tmp.write_text("bad")
+            raise RuntimeError
+    assert target.read_text() == "good"
+    assert [p.name for p in tmp_path.iterdir()] == ["result.txt"]
+
+
+def test_write_dataset_requires_units(tmp_path):
+    ds = xr.Dataset({"u": ("x", np.zeros(2))})
+    with pytest.raises(ValueError, match="without a 'units' attr: \\['u'\\]"):
+        write_dataset(ds, tmp_path / "x.nc", config={})
+    assert not (tmp_path / "x.nc").exists()

@@ -1,0 +1,12 @@
+"""vppdic: four-point bending of vacuum-packed particle (VPP) beams, from raw lab data to a report.
+
+Internal units are N, mm, s and MPa (= N/mm^2); strain is dimensionless. See :mod:`vppdic.units`.
+"""
+from importlib.metadata import PackageNotFoundError, version as _version
+
+try:
+    __version__ = _version("vppdic")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0.0.0+unknown"
+
+__all__ = ["__version__"]

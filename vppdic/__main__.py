@@ -1,0 +1,5 @@
+import sys
+
+from vppdic.cli import main
+
+sys.exit(main())

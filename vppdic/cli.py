@@ -1,0 +1,54 @@
+"""The ``vppdic`` command line.
+
+Subcommands live one per module in :mod:`vppdic.commands`; each module defines
+``register(subparsers)`` that adds its parser and sets ``func`` (a callable taking the parsed
+``argparse.Namespace`` and returning an exit code). ``vppdic --help`` lists them all.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import pkgutil
+import sys
+
+import vppdic
+import vppdic.commands
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="vppdic",
+        description="Four-point bending of vacuum-packed particle beams: ingest, synth, DIC, "
+                    "strain, stiffness, models, report, bench.")
+    parser.add_argument("--version", action="version", version=f"vppdic {vppdic.__version__}")
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="more log output (-v info, -vv debug)")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for info in sorted(pkgutil.iter_modules(vppdic.commands.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"vppdic.commands.{info.name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    level = (logging.WARNING, logging.INFO, logging.DEBUG)[min(args.verbose, 2)]
+    logging.basicConfig(level=level, format="%(asctime)s %(name)s %(levelname)s: %(message)s",
+                        stream=sys.stderr)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except ValueError as exc:  # caller mistakes and bad input: one clear line, no traceback
+        logging.getLogger("vppdic").debug("traceback", exc_info=True)
+        print(f"vppdic {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""One module per ``vppdic`` subcommand; each defines ``register(subparsers)``."""

@@ -1,0 +1,16 @@
+"""One function per workflow rule: paths and a config section in, one result file out.
+
+``CODE_VERSIONS`` holds a version string per stage. Rules pass it as a ``param`` so that a
+change of a stage's numerical behaviour (bump its version here) re-runs that stage and
+everything downstream; plain refactors that do not change results need no bump.
+"""
+CODE_VERSIONS: dict[str, str] = {
+    "synth": "1",
+    "ingest": "1",
+    "dic": "1",
+    "strain": "1",
+    "profiles": "1",
+    "stiffness": "1",
+    "models": "1",
+    "report": "1",
+}

@@ -1,0 +1,1 @@
+"""vppdic.strain."""

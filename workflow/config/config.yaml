@@ -1,0 +1,46 @@
+# vppdic workflow configuration. Units are in the key names (_px, _mm, _kPa, _s) and comments.
+# Validated against workflow/schemas/config.schema.yaml and then by vppdic.config (types,
+# choices, physical sense). Point `campaign.campaigns` at folders under raw/ to process lab data.
+
+campaign:
+  raw_dir: raw                 # root of lab data: raw/<campaign>/<test_id>/manifest.yaml ...
+  campaigns: ["*"]             # campaign folder globs under raw_dir ("*" = every campaign)
+  synthetic_scenes: []         # scenes (workflow/scenes/<name>.yaml) rendered and processed as tests
+
+dic:
+  subset_px: 25                # subset size [px], odd (Table III: 25x25)
+  step_px: 8                   # grid step between subset centres [px] (Table III: 8)
+  shape_function: affine       # zero | affine (Table III: affine)
+  interpolation: bspline3      # bilinear | bicubic | bspline3 (Table III: cubic spline)
+  presmoothing: gaussian5      # none | gaussian3 | gaussian5 (Table III: Gaussian 5)
+  criterion: znssd             # znssd (Table III)
+  max_iterations: 50           # IC-GN iteration cap per subset [1]
+  convergence_tol: 1.0e-4      # norm of the warp update that ends IC-GN [px]
+  min_zncc: 0.6                # converged points below this ZNCC are flagged LOW_ZNCC [1]
+  min_contrast: 1.0e-3         # subset grey std / full range below this is LOW_CONTRAST [1]
+  reference_update_every: 0    # frames between reference updates; 0 = always the first frame [frames]
+  frames_per_chunk: 0          # frames per DIC job; 0 = one job per test (best locally) [frames]
+
+strain:
+  window_points: 9             # local affine fit window, points per side (VSG = (9-1)*8+25 = 89 px)
+  measure: small               # small | green-lagrange
+  min_valid_fraction: 0.5      # fraction of the window that must be valid, else NaN + flag [1]
+  band_mm: 20.0                # width along the beam of the midspan band averaged into profiles [mm]
+
+stiffness:
+  measured_at: load_point      # load_point (crosshead) | midspan: where the log's displacement is
+  window_mm: 3.0               # sliding window for the initial slope EI_i [mm]
+
+models:
+  vppb_n_nodes: 200            # trapezoid integration nodes along the half span [1]
+  q_star_source: table         # table (Table IV, measured) | mohr-coulomb (Eqs. 13/14)
+  jcp_solver: fibre            # fibre (fast, default) | fe (2D plane-stress finite elements)
+  jcp_n_fibres: 200            # fibres through the height [1]
+  jcp_mesh_mm: 3.0             # FE element size [mm] (paper: 3 mm)
+  jcp_prestress: false         # treat the vacuum as a hydrostatic prestress (option, DESIGN 7)
+  n_curve_points: 200          # displacement points of each model curve [1]
+
+report:
+  threshold_mm: 2.0            # Eq. 30 errors start at max(threshold_mm, 10%-of-peak displacement) [mm]
+  threshold_fraction_of_peak: 0.1  # fraction of the test's peak load that starts the error curve [1]
+  n_grid_points: 100           # common displacement grid for Eq. 30 [1]

@@ -1,0 +1,1 @@
+# bench stage rules (filled by the bench issue)

@@ -1,0 +1,33 @@
+# Shared helpers of the workflow: test discovery, config sections, code versions.
+# Named functions only (no lambdas), so that --lint and readers can follow them.
+import json
+
+from vppdic.campaign import discover_tests
+from vppdic.config import load_sections
+from vppdic.stages import CODE_VERSIONS
+
+SECTIONS = load_sections(config)
+TESTS = discover_tests(
+    SECTIONS["campaign"].raw_dir,
+    SECTIONS["campaign"].campaigns,
+    SECTIONS["campaign"].synthetic_scenes,
+)
+TEST_IDS = list(TESTS)
+
+# Targets of `rule all`; each stage file appends what it contributes.
+ALL_TARGETS = []
+
+
+wildcard_constraints:
+    test=r"[A-Za-z0-9_.\-]+",
+    scene=r"[A-Za-z0-9_.\-]+",
+
+
+def test_folder(wildcards):
+    """Raw-layout folder of a test (under raw/ or results/synthetic/)."""
+    return TESTS[wildcards.test].folder
+
+
+def section_json(name):
+    """One validated config section as JSON (passed to scripts through params)."""
+    return json.dumps(SECTIONS[name].to_dict(), sort_keys=True)

@@ -1,0 +1,1 @@
+# dic stage rules (filled by the dic issue)

@@ -1,0 +1,1 @@
+# ingest stage rules (filled by the ingest issue)

@@ -1,0 +1,1 @@
+# models stage rules (filled by the models issue)

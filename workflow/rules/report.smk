@@ -1,0 +1,1 @@
+# report stage rules (filled by the report issue)

@@ -1,0 +1,1 @@
+# stiffness stage rules (filled by the stiffness issue)

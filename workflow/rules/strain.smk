@@ -1,0 +1,1 @@
+# strain stage rules (filled by the strain issue)

@@ -1,0 +1,1 @@
+# synth stage rules (filled by the synth issue)

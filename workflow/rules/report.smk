@@ -1,1 +1,30 @@
-# report stage rules (filled by the report issue)
+# Report: Eq. 30 errors, Table VI / Table II (HDF5 + CSV + Markdown), figures, summary page.
+
+
+rule report:
+    input:
+        ingest=expand("results/ingest/{test}.nc", test=TEST_IDS),
+        models=expand("results/models/{test}.nc", test=TEST_IDS),
+        stiffness=expand("results/stiffness/{test}.nc", test=TEST_IDS),
+        profiles=expand("results/profiles/{test}.nc", test=TEST_IDS),
+        cards=["models/vppb.yaml", "models/jcp.yaml", "models/beams.yaml"],
+    output:
+        h5="results/report/table_vi.h5",
+        csv="results/report/table_vi.csv",
+        md="results/report/table_vi.md",
+        index="results/report/index.md",
+        overlay="results/figures/load_displacement_models.png",
+        errors="results/figures/error_along_deformation.png",
+    params:
+        code=CODE_VERSIONS["report"],
+        cfg=section_json("report"),
+        full=json.dumps(config, sort_keys=True, default=str),
+    log:
+        "results/logs/report/report.log",
+    conda:
+        "../envs/vppdic.yaml"
+    script:
+        "../scripts/report.py"
+
+
+ALL_TARGETS.append("results/report/table_vi.h5")

@@ -1,0 +1,35 @@
+"""``vppdic report``: Table VI report from per-test result files."""
+from __future__ import annotations
+
+import yaml
+
+from vppdic.config import ReportConfig
+
+
+def _run(args) -> int:
+    from vppdic.stages.report import run_report
+
+    cfg = {}
+    if args.config:
+        with open(args.config, encoding="utf-8") as fh:
+            cfg = (yaml.safe_load(fh) or {}).get("report", {})
+    tests = args.tests
+    run_report([f"{args.results}/ingest/{t}.nc" for t in tests],
+               [f"{args.results}/models/{t}.nc" for t in tests],
+               [f"{args.results}/stiffness/{t}.nc" for t in tests],
+               [f"{args.results}/profiles/{t}.nc" for t in tests],
+               args.out, config=ReportConfig.from_mapping(cfg),
+               figures_dir=args.figures, cards_dir=args.cards)
+    print(args.out)
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("report", help="Eq. 30 errors and Table VI (HDF5, CSV, Markdown, figures)")
+    p.add_argument("tests", nargs="+", help="test ids (files under RESULTS/<stage>/<test>.nc)")
+    p.add_argument("--results", default="results", help="results folder")
+    p.add_argument("--out", default="results/report/table_vi.h5", help="report HDF5 path")
+    p.add_argument("--figures", default="results/figures", help="figures folder")
+    p.add_argument("--cards", default="models", help="model parameter cards folder")
+    p.add_argument("--config", default=None, help="workflow config YAML (its report section)")
+    p.set_defaults(func=_run)

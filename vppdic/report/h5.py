@@ -1,0 +1,65 @@
+"""The report file ``table_vi.h5``: plain HDF5 (h5py) so no vppdic is needed to read it.
+
+Layout (every dataset has ``units`` and ``long_name`` attributes):
+
+    /                      provenance attrs (vppdic_version, git_commit, config_json,
+                           input_sha256_json, created_utc, python_version)
+    /table_vi/             model (str), vacuum_kPa, average_error_pct[model, vacuum],
+                           maximum_error_pct, average_error_std_pct, maximum_error_std_pct,
+                           worst_maximum_error_pct, rms_over_peak_pct, n_tests
+    /table_ii/             vacuum_kPa, test_id, EI_*_Nmm2 per test (load-displacement "_ld" and
+                           moment-curvature "_mk"), with standard errors
+    /tests/<test_id>/      attrs vacuum_kPa; displacement_mm, test_load_N, <model>_load_N,
+                           <model>_error_pct (Eq. 30 along the deformation, Fig. 23)
+    /kinematics/<test_id>/ frame_load_N, neutral_axis_mm, thinning_edges_mm,
+                           thinning_integral_mm, curvature_per_mm
+    /cards/                vppb_yaml, jcp_yaml, beams_yaml (the parameter cards used, text)
+"""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import h5py
+import numpy as np
+
+from vppdic.io import atomic_path
+
+Variable = tuple[Any, str, str]  #: (data, units, long_name)
+
+
+def _write_group(group: h5py.Group, variables: Mapping[str, Variable]) -> None:
+    for name, (data, units, long_name) in variables.items():
+        arr = np.asarray(data)
+        if arr.dtype.kind in "UO":
+            ds = group.create_dataset(name, data=arr.astype(object), dtype=h5py.string_dtype())
+        else:
+            ds = group.create_dataset(name, data=arr)
+        ds.attrs["units"] = units
+        ds.attrs["long_name"] = long_name
+
+
+def write_report(path, groups: Mapping[str, Mapping[str, Any]], root_attrs: Mapping[str, str],
+                 group_attrs: Mapping[str, Mapping[str, Any]] | None = None) -> None:
+    """Write nested groups of variables atomically.
+
+    ``groups`` maps a group path ("table_vi", "tests/S50-01") to {name: (data, units, long_name)}.
+    """
+    with atomic_path(path) as tmp:
+        with h5py.File(tmp, "w") as fh:
+            for key, value in root_attrs.items():
+                fh.attrs[key] = value
+            for gpath, variables in groups.items():
+                _write_group(fh.require_group(gpath), variables)
+            for gpath, attrs in (group_attrs or {}).items():
+                g = fh.require_group(gpath)
+                for key, value in attrs.items():
+                    g.attrs[key] = value
+
+
+def read_table_vi(path) -> dict[str, np.ndarray]:
+    """Table VI arrays from a report file (h5py only)."""
+    with h5py.File(path, "r") as fh:
+        g = fh["table_vi"]
+        out = {k: g[k][()] for k in g}
+    out["model"] = np.array([m.decode() if isinstance(m, bytes) else m for m in out["model"]])
+    return out

@@ -1,0 +1,68 @@
+"""Report stage on small hand-made result files: h5py-only reading, units, Table VI recomputed
+from the stored per-test curves."""
+import h5py
+import numpy as np
+import pytest
+import xarray as xr
+
+from vppdic.config import ReportConfig
+from vppdic.io import write_dataset
+from vppdic.stages.report import run_report
+
+
+def _files(tmp_path, test, vacuum, stiff_factor):
+    d = np.linspace(0, 90, 600)
+    p = 40 * np.tanh(d / 25) * (vacuum / 91)
+    ing = xr.Dataset({"displacement_mm": ("sample", d, {"units": "mm"}),
+                      "load_N": ("sample", p, {"units": "N"})},
+                     attrs={"test_id": test, "vacuum_kPa": vacuum})
+    dm = np.linspace(0, 90, 200)
+    pm = 40 * np.tanh(dm / 25) * (vacuum / 91)
+    mod = xr.Dataset({"displacement_mm": ("point", dm, {"units": "mm"}),
+                      "vppb_load_N": ("point", pm * stiff_factor, {"units": "N"}),
+                      "jcp_load_N": ("point", pm * 0.5, {"units": "N"})})
+    sti = xr.Dataset({"EI_i_Nmm2_ld": ((), 1.6e6 * vacuum / 23, {"units": "N mm^2"})})
+    n = 5
+    prof = xr.Dataset({k: ("frame", np.linspace(0, 1, n), {"units": u}) for k, u in
+                       [("frame_load_N", "N"), ("neutral_axis_mm", "mm"), ("thinning_edges_mm", "mm"),
+                        ("thinning_integral_mm", "mm"), ("curvature_per_mm", "1/mm")]})
+    paths = []
+    for stage, ds in (("ingest", ing), ("models", mod), ("stiffness", sti), ("profiles", prof)):
+        path = tmp_path / stage / f"{test}.nc"
+        write_dataset(ds, path, config={})
+        paths.append(str(path))
+    return paths
+
+
+def test_report_roundtrip(tmp_path):
+    specs = [("t23a", 23.0, 1.2), ("t23b", 23.0, 1.1), ("t91", 91.0, 1.05)]
+    cols = list(zip(*[_files(tmp_path, *s) for s in specs]))
+    out = tmp_path / "report" / "table_vi.h5"
+    run_report(*cols, str(out), config=ReportConfig(), figures_dir=str(tmp_path / "fig"),
+               cards_dir=str(tmp_path / "nocards"), full_config={"report": {}})
+    with h5py.File(out, "r") as fh:
+        def check_units(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                assert "units" in obj.attrs, name
+        fh.visititems(check_units)
+        assert "vppdic_version" in fh.attrs and "input_sha256_json" in fh.attrs
+        models = [m.decode() for m in fh["table_vi/model"][()]]
+        vac = list(fh["table_vi/vacuum_kPa"][()])
+        avg = fh["table_vi/average_error_pct"][()]
+        mx = fh["table_vi/maximum_error_pct"][()]
+        # independent recomputation from the stored curves
+        for i, model in enumerate(models):
+            key = model.lower().replace("-", "")
+            for j, v in enumerate(vac):
+                tests = [t for t, vv, _ in specs if vv == v]
+                a = [np.mean(np.abs(fh[f"tests/{t}/{key}_error_pct"][()])) for t in tests]
+                m = [np.max(np.abs(fh[f"tests/{t}/{key}_error_pct"][()])) for t in tests]
+                assert avg[i, j] == pytest.approx(np.mean(a), rel=1e-12)
+                assert mx[i, j] == pytest.approx(np.mean(m), rel=1e-12)
+        j23 = vac.index(23.0)
+        assert avg[models.index("VPPB"), j23] == pytest.approx(15.0, abs=0.01)
+        assert avg[models.index("JC-p"), j23] == pytest.approx(50.0, abs=0.01)
+        assert "kinematics/t91/neutral_axis_mm" in fh
+    assert (tmp_path / "report" / "table_vi.md").read_text().count("VPPB") == 2
+    assert (tmp_path / "fig" / "error_along_deformation.png").stat().st_size > 1000
+    assert not list((tmp_path / "report").glob("*.tmp"))

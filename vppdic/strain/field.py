@@ -1,0 +1,116 @@
+"""``strain_field``: the Dataset face of :mod:`vppdic.strain.fit` (no file I/O)."""
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import xarray as xr
+
+from vppdic import units
+from vppdic.config import StrainMeasure
+from vppdic.status import Status, flag_attrs
+from vppdic.strain.fit import (displacement_gradients, status_of_points, strain_from_gradients,
+                               vsg_px)
+
+log = logging.getLogger(__name__)
+
+__all__ = ["grid_step", "strain_field"]
+
+
+def grid_step(coord: np.ndarray, name: str) -> float:
+    """Uniform spacing of a grid coordinate [px]; ValueError if it is not uniform."""
+    c = np.asarray(coord, dtype=float)
+    if c.size < 2:
+        raise ValueError(f"displacement coordinate {name!r} needs at least 2 points, got {c.size}")
+    d = np.diff(c)
+    step = float(np.median(d))
+    if step <= 0 or not np.allclose(d, step, rtol=1e-6, atol=1e-9):
+        raise ValueError(f"displacement coordinate {name!r} must be uniformly increasing "
+                         f"(a regular DIC grid); got steps {np.unique(d)[:5]}")
+    return step
+
+
+def strain_field(displacement: xr.Dataset, *, window: int = 9,
+                 measure: StrainMeasure | str = StrainMeasure.SMALL,
+                 min_valid_fraction: float = 0.5) -> xr.Dataset:
+    """Strain of a DIC displacement Dataset by local least-squares affine fits.
+
+    ``displacement``: ``u``, ``v`` [px] on dims ``(..., "y", "x")`` with pixel coordinates
+    ``y``, ``x`` (the output of :func:`vppdic.dic.correlate`, or a sequence on
+    ``("frame", "y", "x")``); an optional ``status`` variable excludes non-OK points.
+    Returns a Dataset on the same grid with ``exx``, ``eyy``, ``exy`` (image frame: x along
+    columns, y along rows (down); exy is the tensor shear), ``valid`` (valid points in the
+    window) and ``status``. A window with fewer than ``min_valid_fraction * window**2`` valid
+    points, or with collinear valid points, gives NaN + ``TOO_FEW_POINTS``; a point whose own
+    displacement is invalid keeps NaN with its DIC flag (MASKED if it had none).
+    Attrs: ``window_points``, ``vsg_px`` = (window - 1) * step + subset, ``measure``,
+    ``min_valid_fraction``, ``step_px``.
+    """
+    for name in ("u", "v"):
+        if name not in displacement:
+            raise ValueError(f"displacement Dataset lacks {name!r}; pass the output of "
+                             "vppdic.dic.correlate (u, v in px on dims ('y', 'x'))")
+    u_da = displacement["u"]
+    if u_da.dims[-2:] != ("y", "x"):
+        raise ValueError(f"displacement u must end with dims ('y', 'x'), got {u_da.dims}")
+    if window < 3 or window % 2 == 0:
+        raise ValueError(f"window must be an odd number of points >= 3 (paper: 9), got {window}")
+    if not 0 < min_valid_fraction <= 1:
+        raise ValueError(f"min_valid_fraction must be in (0, 1], got {min_valid_fraction}")
+    measure = StrainMeasure(measure)
+    v_da = displacement["v"].transpose(*u_da.dims)
+    step_x = grid_step(displacement["x"].values, "x")
+    step_y = grid_step(displacement["y"].values, "y")
+
+    u = np.array(u_da.values, dtype=float)
+    v = np.array(v_da.values, dtype=float)
+    dic_status = None
+    if "status" in displacement:
+        dic_status = displacement["status"].transpose(*u_da.dims).values
+        bad = dic_status != Status.OK
+        u[bad] = np.nan
+        v[bad] = np.nan
+    point_valid = np.isfinite(u) & np.isfinite(v)
+    min_valid = math.ceil(min_valid_fraction * window * window - 1e-9)
+    ux, uy, vx, vy, count, ok = displacement_gradients(
+        u, v, step_x=step_x, step_y=step_y, window=window, min_valid=min_valid)
+    exx, eyy, exy = strain_from_gradients(ux, uy, vx, vy, measure)
+    good = ok & point_valid
+    for a in (exx, eyy, exy):
+        a[~good] = np.nan
+    status = status_of_points(point_valid, ok, dic_status)
+
+    subset = displacement.attrs.get("subset_px")
+    step_px = step_x if step_x == step_y else float("nan")
+    vsg = vsg_px(window, step_x, float(subset)) if subset is not None else float("nan")
+    if subset is None:
+        log.warning("displacement has no subset_px attr: vsg_px is NaN")
+    dims = u_da.dims
+    coords = {k: c for k, c in displacement.coords.items() if set(c.dims) <= set(dims)}
+    name = "green-lagrange" if measure is StrainMeasure.GREEN_LAGRANGE else "small"
+
+    def var(a, long_name):
+        return xr.DataArray(a, dims=dims, attrs={"units": units.DIMENSIONLESS,
+                                                  "long_name": f"{long_name} ({name} strain, "
+                                                               "image frame)"})
+
+    ds = xr.Dataset(
+        {"exx": var(exx, "normal strain along image x (columns)"),
+         "eyy": var(eyy, "normal strain along image y (rows, down)"),
+         "exy": var(exy, "tensor shear strain in the image frame"),
+         "valid": xr.DataArray(count, dims=dims, attrs={
+             "units": units.DIMENSIONLESS, "long_name": "valid displacement points in the window"}),
+         "status": xr.DataArray(status, dims=dims, attrs=flag_attrs())},
+        coords=coords)
+    ds.attrs.update({
+        "window_points": int(window), "vsg_px": float(vsg), "measure": name,
+        "min_valid_fraction": float(min_valid_fraction), "min_valid_points": int(min_valid),
+        "step_px": float(step_px), "step_x_px": float(step_x), "step_y_px": float(step_y),
+        "subset_px": float(subset) if subset is not None else float("nan"),
+        "method": "local least-squares affine fit of u, v over window x window points",
+    })
+    for key in ("pixel_size_mm", "origin_x_px", "origin_y_px"):
+        if key in displacement.attrs:
+            ds.attrs[key] = displacement.attrs[key]
+    return ds

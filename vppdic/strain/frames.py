@@ -1,0 +1,88 @@
+"""The one conversion from the image frame (px, y down) to the specimen frame (mm, y up).
+
+Specimen frame (DESIGN 4): X along the beam axis from midspan, Y up from mid-height, mm::
+
+    X = (x - x0) p,   Y = -(y - y0) p,   U = u p,   V = -v p
+
+with ``p`` the pixel size [mm/px] and ``(x0, y0)`` the frame-0 pixel of midspan at mid-height.
+Strains follow from the chain rule with dX = p dx and dY = -p dy:
+
+    dU/dX = du/dx,  dV/dY = dv/dy,  dU/dY = -du/dy,  dV/dX = -dv/dx
+
+so exx and eyy are unchanged and the shear exy = (dU/dY + dV/dX)/2 changes sign. The same
+holds for Green-Lagrange strains (Exx = UX + (UX^2 + VX^2)/2 keeps its value; every term of
+Exy has exactly one y-derivative or one V factor pair giving an odd count of sign flips).
+"""
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from vppdic import units
+
+__all__ = ["pixel_to_specimen", "specimen_to_pixel", "to_specimen_frame"]
+
+
+def _check(pixel_size_mm: float) -> None:
+    if not (np.isfinite(pixel_size_mm) and pixel_size_mm > 0):
+        raise ValueError(f"pixel_size_mm must be a positive number of mm per px, got "
+                         f"{pixel_size_mm}")
+
+
+def pixel_to_specimen(x_px, y_px, *, pixel_size_mm: float, origin_x_px: float,
+                      origin_y_px: float):
+    """Image pixel position -> specimen-frame (X, Y) in mm."""
+    _check(pixel_size_mm)
+    x = (np.asarray(x_px, dtype=float) - origin_x_px) * pixel_size_mm
+    y = -(np.asarray(y_px, dtype=float) - origin_y_px) * pixel_size_mm
+    return x, y
+
+
+def specimen_to_pixel(x_mm, y_mm, *, pixel_size_mm: float, origin_x_px: float,
+                      origin_y_px: float):
+    """Inverse of :func:`pixel_to_specimen`: specimen (X, Y) mm -> image (x, y) px."""
+    _check(pixel_size_mm)
+    x = np.asarray(x_mm, dtype=float) / pixel_size_mm + origin_x_px
+    y = -np.asarray(y_mm, dtype=float) / pixel_size_mm + origin_y_px
+    return x, y
+
+
+def to_specimen_frame(ds: xr.Dataset, *, pixel_size_mm: float, origin_x_px: float,
+                      origin_y_px: float) -> xr.Dataset:
+    """Convert a displacement and/or strain Dataset on dims (..., "y", "x") [px] to the
+    specimen frame.
+
+    Returns a new Dataset with the same dims; coordinates ``x``/``y`` become X/Y in mm (the
+    pixel positions are kept as ``x_px``/``y_px``); ``u``, ``v`` [px] become ``u``, ``v``
+    [mm] with V = -v p; ``exx``, ``eyy`` are unchanged and ``exy`` flips sign (see the module
+    docstring). Other variables are carried unchanged. Pure: no I/O, input not modified.
+    """
+    X, Y = pixel_to_specimen(ds["x"].values, ds["y"].values, pixel_size_mm=pixel_size_mm,
+                             origin_x_px=origin_x_px, origin_y_px=origin_y_px)
+    out = ds.copy()
+    out = out.assign_coords(
+        x_px=("x", np.asarray(ds["x"].values, float), {"units": units.PIXEL,
+                                                       "long_name": "image column (frame 0)"}),
+        y_px=("y", np.asarray(ds["y"].values, float), {"units": units.PIXEL,
+                                                       "long_name": "image row (frame 0)"}))
+    out = out.assign_coords(
+        x=("x", X, {"units": units.MILLIMETRE, "long_name": "specimen X along the beam from midspan"}),
+        y=("y", Y, {"units": units.MILLIMETRE, "long_name": "specimen Y up from mid-height"}))
+    if "u" in ds:
+        out["u"] = ds["u"] * pixel_size_mm
+        out["u"].attrs = {"units": units.MILLIMETRE, "long_name": "displacement along specimen X"}
+    if "v" in ds:
+        out["v"] = -ds["v"] * pixel_size_mm
+        out["v"].attrs = {"units": units.MILLIMETRE, "long_name": "displacement along specimen Y (up)"}
+    for name in ("exx", "eyy"):
+        if name in ds:
+            out[name] = ds[name].copy()
+            out[name].attrs = dict(ds[name].attrs, long_name=ds[name].attrs.get(
+                "long_name", name).replace("image frame", "specimen frame"))
+    if "exy" in ds:
+        out["exy"] = -ds["exy"]
+        out["exy"].attrs = {"units": units.DIMENSIONLESS,
+                            "long_name": "tensor shear strain in the specimen frame"}
+    out.attrs.update({"frame": "specimen", "pixel_size_mm": float(pixel_size_mm),
+                      "origin_x_px": float(origin_x_px), "origin_y_px": float(origin_y_px)})
+    return out

@@ -44,6 +44,9 @@ def strain_field(displacement: xr.Dataset, *, window: int = 9,
     window) and ``status``. A window with fewer than ``min_valid_fraction * window**2`` valid
     points, or with collinear valid points, gives NaN + ``TOO_FEW_POINTS``; a point whose own
     displacement is invalid keeps NaN with its DIC flag (MASKED if it had none).
+    ``centroid_dx``/``centroid_dy`` [px]: offset of each window's valid-point centroid from its
+    grid point (0 for a full window; at the ROI edge or beside a hole the fitted strain is the
+    strain at that centroid, which the profile fit uses as the row's true position).
     Attrs: ``window_points``, ``vsg_px`` = (window - 1) * step + subset, ``measure``,
     ``min_valid_fraction``, ``step_px``.
     """
@@ -73,8 +76,9 @@ def strain_field(displacement: xr.Dataset, *, window: int = 9,
         v[bad] = np.nan
     point_valid = np.isfinite(u) & np.isfinite(v)
     min_valid = math.ceil(min_valid_fraction * window * window - 1e-9)
-    ux, uy, vx, vy, count, ok = displacement_gradients(
-        u, v, step_x=step_x, step_y=step_y, window=window, min_valid=min_valid)
+    ux, uy, vx, vy, count, ok, cx, cy = displacement_gradients(
+        u, v, step_x=step_x, step_y=step_y, window=window, min_valid=min_valid,
+        return_centroid=True)
     exx, eyy, exy = strain_from_gradients(ux, uy, vx, vy, measure)
     good = ok & point_valid
     for a in (exx, eyy, exy):
@@ -101,7 +105,13 @@ def strain_field(displacement: xr.Dataset, *, window: int = 9,
          "exy": var(exy, "tensor shear strain in the image frame"),
          "valid": xr.DataArray(count, dims=dims, attrs={
              "units": units.DIMENSIONLESS, "long_name": "valid displacement points in the window"}),
-         "status": xr.DataArray(status, dims=dims, attrs=flag_attrs())},
+         "status": xr.DataArray(status, dims=dims, attrs=flag_attrs()),
+         "centroid_dx": xr.DataArray(np.where(good, cx, np.nan), dims=dims, attrs={
+             "units": units.PIXEL, "long_name": "image-x offset of the window's valid-point "
+                                               "centroid from the grid point"}),
+         "centroid_dy": xr.DataArray(np.where(good, cy, np.nan), dims=dims, attrs={
+             "units": units.PIXEL, "long_name": "image-y offset of the window's valid-point "
+                                               "centroid from the grid point"})},
         coords=coords)
     ds.attrs.update({
         "window_points": int(window), "vsg_px": float(vsg), "measure": name,

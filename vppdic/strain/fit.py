@@ -37,7 +37,8 @@ def _corr(a: np.ndarray, kernel: np.ndarray, axis: int) -> np.ndarray:
 
 
 def displacement_gradients(u: np.ndarray, v: np.ndarray, *, step_x: float, step_y: float,
-                           window: int = 9, min_valid: int | None = None):
+                           window: int = 9, min_valid: int | None = None,
+                           return_centroid: bool = False):
     """Gradients ``ux, uy, vx, vy`` of a gridded displacement by local plane fits.
 
     ``u``, ``v``: arrays ``(..., ny, nx)`` (px); NaN marks invalid points. ``step_x``/``step_y``:
@@ -46,6 +47,9 @@ def displacement_gradients(u: np.ndarray, v: np.ndarray, *, step_x: float, step_
     gradients (1), the count of valid points in each window, and a boolean mask of windows that
     met ``min_valid`` and are not degenerate (valid points not all on one line). Gradients are
     NaN where ``ok`` is False. Exact (to rounding) for any affine field.
+    ``return_centroid`` adds the offsets ``(dx, dy)`` [px] of each window's valid-point
+    centroid from its grid point: a plane fitted over an asymmetric window (ROI edge, hole)
+    measures the gradient of a field with curvature at that centroid, not at the grid point.
     """
     u = np.asarray(u, dtype=float)
     v = np.asarray(v, dtype=float)
@@ -101,6 +105,8 @@ def displacement_gradients(u: np.ndarray, v: np.ndarray, *, step_x: float, step_
             out.extend((gx, gy))
     ux, uy, vx, vy = out
     count = np.rint(n).astype(np.int32)
+    if return_centroid:
+        return ux, uy, vx, vy, count, ok, np.where(n > 0, mx, np.nan), np.where(n > 0, my, np.nan)
     return ux, uy, vx, vy, count, ok
 
 

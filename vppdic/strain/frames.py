@@ -54,35 +54,43 @@ def to_specimen_frame(ds: xr.Dataset, *, pixel_size_mm: float, origin_x_px: floa
 
     Returns a new Dataset with the same dims; coordinates ``x``/``y`` become X/Y in mm (the
     pixel positions are kept as ``x_px``/``y_px``); ``u``, ``v`` [px] become ``u``, ``v``
-    [mm] with V = -v p; ``exx``, ``eyy`` are unchanged and ``exy`` flips sign (see the module
+    [mm] with V = -v p (likewise the window-centroid offsets ``centroid_dx/dy``); ``exx``, ``eyy`` are unchanged and ``exy`` flips sign (see the module
     docstring). Other variables are carried unchanged. Pure: no I/O, input not modified.
     """
     X, Y = pixel_to_specimen(ds["x"].values, ds["y"].values, pixel_size_mm=pixel_size_mm,
                              origin_x_px=origin_x_px, origin_y_px=origin_y_px)
-    out = ds.copy()
+    out = ds.drop_vars(["x", "y"]).copy()
     out = out.assign_coords(
+        x=("x", X, {"units": units.MILLIMETRE, "long_name": "specimen X along the beam from midspan"}),
+        y=("y", Y, {"units": units.MILLIMETRE, "long_name": "specimen Y up from mid-height"}),
         x_px=("x", np.asarray(ds["x"].values, float), {"units": units.PIXEL,
                                                        "long_name": "image column (frame 0)"}),
         y_px=("y", np.asarray(ds["y"].values, float), {"units": units.PIXEL,
                                                        "long_name": "image row (frame 0)"}))
-    out = out.assign_coords(
-        x=("x", X, {"units": units.MILLIMETRE, "long_name": "specimen X along the beam from midspan"}),
-        y=("y", Y, {"units": units.MILLIMETRE, "long_name": "specimen Y up from mid-height"}))
+
+    def put(name, values, attrs):
+        out[name] = (ds[name].dims, np.asarray(values), attrs)
+
     if "u" in ds:
-        out["u"] = ds["u"] * pixel_size_mm
-        out["u"].attrs = {"units": units.MILLIMETRE, "long_name": "displacement along specimen X"}
+        put("u", ds["u"].values * pixel_size_mm,
+            {"units": units.MILLIMETRE, "long_name": "displacement along specimen X"})
     if "v" in ds:
-        out["v"] = -ds["v"] * pixel_size_mm
-        out["v"].attrs = {"units": units.MILLIMETRE, "long_name": "displacement along specimen Y (up)"}
-    for name in ("exx", "eyy"):
+        put("v", -ds["v"].values * pixel_size_mm,
+            {"units": units.MILLIMETRE, "long_name": "displacement along specimen Y (up)"})
+    for name, long_name in (("exx", "normal strain along the beam axis X"),
+                            ("eyy", "normal strain through the height Y")):
         if name in ds:
-            out[name] = ds[name].copy()
-            out[name].attrs = dict(ds[name].attrs, long_name=ds[name].attrs.get(
-                "long_name", name).replace("image frame", "specimen frame"))
+            put(name, ds[name].values.copy(), dict(ds[name].attrs, long_name=long_name
+                                                   + " (specimen frame)"))
+    if "centroid_dx" in ds:
+        put("centroid_dx", ds["centroid_dx"].values * pixel_size_mm,
+            {"units": units.MILLIMETRE, "long_name": "X offset of the strain window centroid"})
+    if "centroid_dy" in ds:
+        put("centroid_dy", -ds["centroid_dy"].values * pixel_size_mm,
+            {"units": units.MILLIMETRE, "long_name": "Y offset of the strain window centroid"})
     if "exy" in ds:
-        out["exy"] = -ds["exy"]
-        out["exy"].attrs = {"units": units.DIMENSIONLESS,
-                            "long_name": "tensor shear strain in the specimen frame"}
+        put("exy", -ds["exy"].values, dict(ds["exy"].attrs,
+                                           long_name="tensor shear strain (specimen frame)"))
     out.attrs.update({"frame": "specimen", "pixel_size_mm": float(pixel_size_mm),
                       "origin_x_px": float(origin_x_px), "origin_y_px": float(origin_y_px)})
     return out

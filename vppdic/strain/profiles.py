@@ -43,7 +43,8 @@ def fit_profile(y_mm: np.ndarray, profile: np.ndarray, weight: np.ndarray, *,
                 correlated_rows: float = 1.0):
     """Weighted least-squares line ``e(Y) = e_c + b (Y - Y_c)`` through a profile, per frame.
 
-    ``profile``, ``weight``: ``(frames, ny)`` (weight = valid points per row; rows with NaN or
+    ``y_mm``: row heights ``(ny,)`` or per frame ``(frames, ny)`` (e.g. the band-mean window
+    centroid heights). ``profile``, ``weight``: ``(frames, ny)`` (weight = valid points per row; rows with NaN or
     zero weight are skipped). ``Y_c`` is the weighted centroid of the used rows, so ``e_c`` and
     ``b`` are uncorrelated. Variances come from the weighted residuals (s^2 per unit weight,
     m - 2 degrees of freedom), multiplied by ``correlated_rows`` because neighbouring strain
@@ -51,25 +52,26 @@ def fit_profile(y_mm: np.ndarray, profile: np.ndarray, weight: np.ndarray, *,
     arrays: ``yc``, ``ec``, ``slope``, ``var_ec``, ``var_slope``, ``rows`` (used), ``ymin``,
     ``ymax`` (extent of used rows); NaN where fewer than 3 rows are usable.
     """
-    y = np.asarray(y_mm, float)
     e = np.atleast_2d(np.asarray(profile, float))
+    y = np.broadcast_to(np.asarray(y_mm, float), e.shape)
     w = np.atleast_2d(np.asarray(weight, float)) * np.isfinite(e)
     w = np.where(np.isfinite(w), w, 0.0)
     e0 = np.where(w > 0, e, 0.0)
     rows = (w > 0).sum(axis=1)
     sw = w.sum(axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
+        y = np.where(w > 0, y, 0.0)
         yc = (w * y).sum(axis=1) / sw
         ec = (w * e0).sum(axis=1) / sw
-        dy = y[None, :] - yc[:, None]
+        dy = y - yc[:, None]
         syy = (w * dy * dy).sum(axis=1)
         slope = (w * dy * (e0 - ec[:, None])).sum(axis=1) / syy
         resid = np.where(w > 0, e0 - ec[:, None] - slope[:, None] * dy, 0.0)
         s2 = (w * resid * resid).sum(axis=1) / np.maximum(rows - 2, 1) * correlated_rows
         var_ec = s2 / sw
         var_slope = s2 / syy
-        ymin = np.where(w > 0, y[None, :], np.inf).min(axis=1)
-        ymax = np.where(w > 0, y[None, :], -np.inf).max(axis=1)
+        ymin = np.where(w > 0, y, np.inf).min(axis=1)
+        ymax = np.where(w > 0, y, -np.inf).max(axis=1)
     bad = (rows < 3) | ~(syy > 0)
     out = {"yc": yc, "ec": ec, "slope": slope, "var_ec": var_ec, "var_slope": var_slope,
            "ymin": ymin, "ymax": ymax}

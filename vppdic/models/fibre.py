@@ -1,0 +1,199 @@
+"""JC-p fibre-section beam in four-point bending (solver A; paper Sec. IV, design 5.6).
+
+Plane sections: the axial strain of a fibre at height y (mm, up from mid-height) is
+``eps = eps0 - kappa y`` (sagging curvature kappa > 0 compresses the top). Each fibre follows
+the uniaxial JC-p update of :func:`vppdic.models.jcp.uniaxial_update` with its own history
+(signed plastic strain and accumulated plastic strain), so a fibre whose strain reverses as
+the neutral axis moves unloads elastically. At every curvature of a monotone path the centroid
+strain ``eps0`` is found from axial force balance ``N = sum sigma_i A_i = 0`` (safeguarded
+Newton on a bracket; N is nondecreasing in eps0), giving moment-curvature M(kappa) and the
+neutral axis ``y_na = eps0 / kappa`` (it moves up, to the stiffer compression side, Sec. V.B).
+
+The beam is statically determinate: under monotone loading every section at moment m follows
+the same M(kappa) path, so with M the constant-region moment the load-point deflection is
+(moment-area, see :func:`vppdic.mechanics.fourpoint.deflections_from_section_law`)
+``delta_a = (a/M)^2 J(M) + kappa(M) a (L/2 - a)``, ``J = int_0^M kappa m dm``, evaluated
+exactly for the piecewise-linear kappa(m) interpolant of the path; P = 2 M / a.
+"""
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from vppdic.mechanics.fourpoint import shear_span_mm
+from vppdic.models.jcp import UniaxialLaw, uniaxial_update
+
+log = logging.getLogger(__name__)
+
+
+class Section:
+    """Rectangular section of ``n_fibres`` equal fibres (midpoint rule) with fibre history."""
+
+    def __init__(self, law: UniaxialLaw, width_mm: float, height_mm: float, n_fibres: int):
+        if int(n_fibres) < 2:
+            raise ValueError(f"n_fibres must be >= 2, got {n_fibres}")
+        self.law = law
+        self.n = int(n_fibres)
+        self.y = (np.arange(self.n) + 0.5) * height_mm / self.n - 0.5 * height_mm
+        self.area = width_mm * height_mm / self.n
+        self.height = float(height_mm)
+        self.strain = np.zeros(self.n)
+        self.eps_p = np.zeros(self.n)
+        self.ebar = np.zeros(self.n)
+        self.stress = np.zeros(self.n)
+        self.eps0 = 0.0
+        self.worst_force_residual_N = 0.0
+
+    def _trial(self, eps0: float, kappa: float):
+        eps = eps0 - kappa * self.y
+        st, ep, eb, tan = uniaxial_update(self.strain, eps, self.eps_p, self.ebar, self.law)
+        return eps, st, ep, eb, tan
+
+    def advance(self, kappa: float, eps0_guess: float | None = None, *, max_iter: int = 80):
+        """Step to curvature ``kappa`` [1/mm]: solve N(eps0) = 0, commit the fibre states."""
+        e = self.eps0 if eps0_guess is None else float(eps0_guess)
+        lo, hi = -np.inf, np.inf
+        scale = self.law.E_MPa * self.area * self.n * max(abs(kappa) * self.height, 1e-12)
+        best = None
+        for _ in range(max_iter):
+            eps, st, ep, eb, tan = self._trial(e, kappa)
+            N = float(np.sum(st)) * self.area
+            if best is None or abs(N) < abs(best[0]):
+                best = (N, e, eps, st, ep, eb)
+            if abs(N) <= 1e-12 * scale:
+                break
+            if N > 0:
+                hi = e
+            else:
+                lo = e
+            Nt = float(np.sum(tan)) * self.area
+            e_new = e - N / Nt
+            if np.isfinite(lo) and np.isfinite(hi):
+                if not lo < e_new < hi:
+                    e_new = 0.5 * (lo + hi)
+                if hi - lo <= 1e-16 * max(1.0, abs(e)):
+                    break
+            e = e_new
+        N, e, eps, st, ep, eb = best
+        self.worst_force_residual_N = max(self.worst_force_residual_N, abs(N))
+        self.eps0, self.strain, self.stress, self.eps_p, self.ebar = e, eps, st, ep, eb
+        return -float(np.sum(st * self.y)) * self.area  # sagging moment [N mm]
+
+
+def curvature_grid(kappa_max: float, law: UniaxialLaw, height_mm: float, n_steps: int):
+    """Monotone curvature path: one elastic step, then geometric spacing up to ``kappa_max``."""
+    kappa_y = 2.0 * min(law.A) / (law.E_MPa * height_mm)  # first yield of the weaker side
+    k1 = min(0.5 * kappa_y, kappa_max)
+    if kappa_max <= k1 or n_steps < 2:
+        return np.array([kappa_max])
+    return np.concatenate([[k1], np.geomspace(kappa_y, kappa_max, n_steps - 1)])
+
+
+def moment_curvature(kappa_per_mm, law: UniaxialLaw, *, width_mm: float, height_mm: float,
+                     n_fibres: int = 200) -> dict:
+    """Moment-curvature along the monotone path ``kappa_per_mm`` (increasing, > 0).
+
+    Returns arrays (path points, starting with the unloaded state): ``kappa_per_mm``,
+    ``moment_Nmm``, ``centroid_strain``, ``neutral_axis_mm``; fibre ``y_mm``, ``stress_MPa``
+    and ``strain`` (n_points, n_fibres); ``worst_force_residual_N`` of the force balance.
+    """
+    k = np.asarray(kappa_per_mm, float)
+    if k.ndim != 1 or np.any(~np.isfinite(k)) or np.any(np.diff(np.concatenate([[0.0], k])) <= 0):
+        raise ValueError("kappa_per_mm must be a finite, strictly increasing path of curvatures > 0")
+    sec = Section(law, width_mm, height_mm, n_fibres)
+    M = np.zeros(k.size + 1)
+    e0 = np.zeros(k.size + 1)
+    stress = np.zeros((k.size + 1, sec.n))
+    strain = np.zeros((k.size + 1, sec.n))
+    for i, kap in enumerate(k, start=1):
+        guess = e0[i - 1] if i < 3 else e0[i - 1] + (e0[i - 1] - e0[i - 2]) * (
+            (kap - k[i - 2]) / (k[i - 2] - (k[i - 3] if i > 2 else 0.0)))
+        M[i] = sec.advance(kap, guess)
+        e0[i] = sec.eps0
+        stress[i], strain[i] = sec.stress, sec.strain
+    kk = np.concatenate([[0.0], k])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        na = np.where(kk > 0, e0 / kk, np.nan)
+    return {"kappa_per_mm": kk, "moment_Nmm": M, "centroid_strain": e0, "neutral_axis_mm": na,
+            "y_mm": sec.y, "stress_MPa": stress, "strain": strain,
+            "worst_force_residual_N": sec.worst_force_residual_N}
+
+
+def deflection_path(kappa, moment, support_span_mm: float, a_mm: float) -> np.ndarray:
+    """Load-point deflection [mm] at each point of a monotone M(kappa) path (exact for the
+    piecewise-linear kappa(m) interpolant; J by the exact product-of-linears rule)."""
+    if np.any(np.diff(moment) <= 0):
+        raise ValueError("moment-curvature path is not increasing; the inverse kappa(M) is "
+                         "not unique (softening is outside this solver)")
+    dm = np.diff(moment)
+    seg = dm / 6.0 * (2 * kappa[:-1] * moment[:-1] + kappa[:-1] * moment[1:]
+                      + kappa[1:] * moment[:-1] + 2 * kappa[1:] * moment[1:])
+    J = np.concatenate([[0.0], np.cumsum(seg)])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d = np.where(moment > 0, (a_mm / moment) ** 2 * J, 0.0)
+    return d + kappa * a_mm * (0.5 * support_span_mm - a_mm)
+
+
+def _path_for(displacement_mm, law, *, width_mm, height_mm, support_span_mm, load_span_mm,
+              n_fibres, n_steps):
+    a = shear_span_mm(support_span_mm, load_span_mm)
+    dmax = float(np.max(displacement_mm, initial=0.0))
+    inner = a * (0.5 * support_span_mm - a)
+    # J >= 0 so kappa(M) >= delta / (a (L/2 - a)) is an upper bound on the curvature needed
+    kmax = 1.02 * dmax / inner if inner > 0 else 1e-3
+    kmax = max(kmax, 4.0 * min(law.A) / (law.E_MPa * height_mm))
+    for _ in range(20):
+        mk = moment_curvature(curvature_grid(kmax, law, height_mm, n_steps), law,
+                              width_mm=width_mm, height_mm=height_mm, n_fibres=n_fibres)
+        M = mk["moment_Nmm"]
+        drop = np.flatnonzero(np.diff(M) <= 0)
+        if drop.size:  # softening section: keep the path up to the peak moment
+            keep = drop[0] + 1
+            for key in ("kappa_per_mm", "moment_Nmm", "centroid_strain", "neutral_axis_mm",
+                        "stress_MPa", "strain"):
+                mk[key] = mk[key][:keep]
+            log.warning("JC-p fibre section softens at kappa = %.3g 1/mm (M = %.4g N mm; "
+                        "with prestress the tension radius takes over once I1 = s - 3p > 0): "
+                        "loads beyond the peak are NaN", mk["kappa_per_mm"][-1], M[keep - 1])
+        delta = deflection_path(mk["kappa_per_mm"], mk["moment_Nmm"], support_span_mm, a)
+        if delta[-1] >= dmax or drop.size:
+            break
+        kmax *= 2.0
+    mk["deflection_mm"] = delta
+    mk["softened"] = bool(drop.size)
+    mk["load_N"] = 2.0 * mk["moment_Nmm"] / a
+    return mk
+
+
+def load_displacement(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm,
+                      support_span_mm, load_span_mm, n_fibres=200, n_steps=160) -> np.ndarray:
+    """Four-point load [N] at load-point displacements [mm] (monotone interpolation of P(delta))."""
+    d = np.asarray(displacement_mm, float)
+    mk = _path_for(d, law, width_mm=width_mm, height_mm=height_mm,
+                   support_span_mm=support_span_mm, load_span_mm=load_span_mm,
+                   n_fibres=n_fibres, n_steps=n_steps)
+    P = np.interp(d, mk["deflection_mm"], mk["load_N"])
+    return np.where(d <= mk["deflection_mm"][-1], P, np.nan) if mk["softened"] else P
+
+
+def midspan_distribution(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm,
+                         support_span_mm, load_span_mm, n_fibres=200, n_steps=160) -> dict:
+    """Fibre stress/strain in the constant-moment region at each displacement (Fig. 22)."""
+    d = np.atleast_1d(np.asarray(displacement_mm, float))
+    mk = _path_for(d, law, width_mm=width_mm, height_mm=height_mm,
+                   support_span_mm=support_span_mm, load_span_mm=load_span_mm,
+                   n_fibres=n_fibres, n_steps=n_steps)
+    delta = mk["deflection_mm"]
+    j = np.clip(np.searchsorted(delta, d, side="right") - 1, 0, delta.size - 2)
+    t = np.clip((d - delta[j]) / (delta[j + 1] - delta[j]), 0.0, 1.0)[:, None]
+    lerp = lambda v: (1 - t) * v[j] + t * v[j + 1]  # noqa: E731
+    stress, strain = lerp(mk["stress_MPa"]), lerp(mk["strain"])
+    kappa = lerp(mk["kappa_per_mm"][:, None])[:, 0]
+    e0 = lerp(mk["centroid_strain"][:, None])[:, 0]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        na = np.where(kappa > 0, e0 / kappa, np.nan)
+    return {"y_mm": mk["y_mm"], "stress_MPa": stress, "strain": strain,
+            "load_N": np.where(d <= delta[-1], np.interp(d, delta, mk["load_N"]), np.nan),
+            "curvature_per_mm": kappa,
+            "neutral_axis_mm": na}

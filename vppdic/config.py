@@ -155,6 +155,24 @@ class CampaignConfig(Section):
         self._require(bool(self.raw_dir), "raw_dir", "give the folder that holds the campaigns")
 
 
+class FrameDecode(StrEnum):
+    NONE = "none"  #: headers and truncation checks only
+    FIRST = "first"  #: also decode frame 0 (default)
+    ALL = "all"  #: decode every frame (slow on long sequences)
+
+
+@dataclasses.dataclass(frozen=True)
+class IngestConfig(Section):
+    """Ingestion of a raw-layout test folder (design 5.2)."""
+
+    SECTION: ClassVar[str] = "ingest"
+    hash_workers: int = 2  #: threads hashing image files (sha256 releases the GIL)
+    decode_frames: FrameDecode = FrameDecode.FIRST  #: which frames are fully decoded as a check
+
+    def check(self) -> None:
+        self._require(1 <= self.hash_workers <= 64, "hash_workers", "use 1 to 64 threads")
+
+
 @dataclasses.dataclass(frozen=True)
 class DicConfig(Section):
     """Subset DIC settings (paper Table III)."""
@@ -196,6 +214,8 @@ class StrainConfig(Section):
     measure: StrainMeasure = StrainMeasure.SMALL
     min_valid_fraction: float = 0.5  #: of the window; fewer valid points -> NaN + flag
     band_mm: float = 20.0  #: width along x of the midspan band averaged into profiles
+    flat_sigma: float = 3.0  #: |slope| below this many std of the fitted slope -> flat profile
+    min_slope_per_mm: float = 2.5e-6  #: |slope| [1/mm] below this is flat whatever the noise
 
     def check(self) -> None:
         self._require(self.window_points >= 3 and self.window_points % 2 == 1, "window_points",
@@ -203,6 +223,9 @@ class StrainConfig(Section):
         self._require(0 < self.min_valid_fraction <= 1, "min_valid_fraction",
                       "use a fraction in (0, 1]")
         self._require(self.band_mm > 0, "band_mm", "use a positive band width in mm")
+        self._require(self.flat_sigma >= 0, "flat_sigma", "use a non-negative number of std")
+        self._require(self.min_slope_per_mm >= 0, "min_slope_per_mm",
+                      "use a non-negative slope in 1/mm (e.g. 2.5e-6)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -256,7 +279,7 @@ class ReportConfig(Section):
 
 SECTIONS: dict[str, type[Section]] = {
     c.SECTION: c
-    for c in (CampaignConfig, DicConfig, StrainConfig, StiffnessConfig, ModelsConfig, ReportConfig)
+    for c in (CampaignConfig, IngestConfig, DicConfig, StrainConfig, StiffnessConfig, ModelsConfig, ReportConfig)
 }
 
 

@@ -7,6 +7,10 @@ campaign:
   campaigns: ["*"]             # campaign folder globs under raw_dir ("*" = every campaign)
   synthetic_scenes: []         # scenes (workflow/scenes/<name>.yaml) rendered and processed as tests
 
+ingest:
+  hash_workers: 2              # threads hashing the image files with sha256 [threads]
+  decode_frames: first         # none | first | all: frames fully decoded as a check (headers always checked)
+
 dic:
   subset_px: 25                # subset size [px], odd (Table III: 25x25)
   step_px: 8                   # grid step between subset centres [px] (Table III: 8)
@@ -26,6 +30,8 @@ strain:
   measure: small               # small | green-lagrange
   min_valid_fraction: 0.5      # fraction of the window that must be valid, else NaN + flag [1]
   band_mm: 20.0                # width along the beam of the midspan band averaged into profiles [mm]
+  flat_sigma: 3.0              # neutral axis is NaN + FLAT_PROFILE when |slope| < flat_sigma std(slope) [1]
+  min_slope_per_mm: 2.5e-6     # ... or when |d(exx)/dY| is below this whatever the noise [1/mm]
 
 stiffness:
   measured_at: load_point      # load_point (crosshead) | midspan: where the log's displacement is

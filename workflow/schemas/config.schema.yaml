@@ -21,6 +21,23 @@ properties:
         items:
           type: string
         description: Scene names in workflow/scenes/ rendered to results/synthetic/ and processed as tests (no unit).
+  ingest:
+    type: object
+    description: Ingestion of raw-layout test folders (design 5.2).
+    additionalProperties: false
+    properties:
+      hash_workers:
+        type: integer
+        minimum: 1
+        maximum: 64
+        description: Threads that hash the image files with sha256 [threads].
+      decode_frames:
+        type: string
+        enum:
+        - none
+        - first
+        - all
+        description: Which frames are fully decoded as a check; headers and truncation are always checked (no unit).
   dic:
     type: object
     description: Subset DIC settings (paper Table III).
@@ -101,6 +118,14 @@ properties:
       band_mm:
         type: number
         description: Width along the beam axis of the midspan band averaged into profiles [mm].
+      flat_sigma:
+        type: number
+        minimum: 0
+        description: Neutral axis undefined (NaN + FLAT_PROFILE) when the exx(Y) slope is below this many standard deviations [1].
+      min_slope_per_mm:
+        type: number
+        minimum: 0
+        description: Neutral axis undefined when the exx(Y) slope magnitude is below this, whatever the noise [1/mm].
   stiffness:
     type: object
     description: EI_i and EI_p fits (Table II).

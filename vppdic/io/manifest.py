@@ -1,0 +1,214 @@
+"""The test manifest (``manifest.yaml``): JSON-schema validation, then physical checks.
+
+Schema: ``workflow/schemas/manifest.schema.yaml`` (every key described with its unit, unknown
+keys rejected). Errors raise :class:`ManifestError` (a ValueError) as
+``<file>: field <dotted.path>: found <value>; expected <what>``.
+"""
+from __future__ import annotations
+
+import functools
+import json
+from pathlib import Path
+from typing import Any, Mapping
+
+import jsonschema
+import yaml
+
+from vppdic.units import ATMOSPHERE_KPA
+
+SCHEMA_PATH = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "manifest.schema.yaml"
+MANIFEST_NAME = "manifest.yaml"
+
+
+class ManifestError(ValueError):
+    """A manifest is missing, malformed or physically impossible."""
+
+
+@functools.lru_cache(maxsize=1)
+def manifest_schema() -> dict[str, Any]:
+    """The manifest JSON schema (loaded once)."""
+    if not SCHEMA_PATH.is_file():
+        raise FileNotFoundError(f"manifest schema not found at {SCHEMA_PATH}; vppdic must run "
+                                f"from its source tree (pip install -e .)")
+    with open(SCHEMA_PATH, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
+def _dotted(path) -> str:
+    return ".".join(str(p) for p in path) or "(top level)"
+
+
+def _found(value: Any) -> str:
+    text = json.dumps(value, default=str)
+    return (text[:70] + "...") if len(text) > 70 else text
+
+
+def _schema_message(err: jsonschema.ValidationError) -> str:
+    where = list(err.absolute_path)
+    v = err.validator
+    if v == "required":
+        missing = err.message.split("'")[1] if "'" in err.message else err.message
+        return f"field {_dotted(where + [missing])}: missing; expected it to be given " \
+               f"({err.schema.get('properties', {}).get(missing, {}).get('description', 'required key')})"
+    if v == "additionalProperties":
+        allowed = sorted(err.schema.get("properties", {}))
+        extra = sorted(set(err.instance) - set(allowed))
+        return (f"field {_dotted(where + [extra[0]])}: unknown key; expected one of "
+                f"{', '.join(allowed)}")
+    if v == "oneOf" and where and where[-1] == "camera":
+        keys = sorted(k for k in ("frame_rate_Hz", "first_frame_time_s", "timestamps_file")
+                      if k in err.instance)
+        return (f"field camera: found timing keys {keys or 'none'}; expected either "
+                f"frame_rate_Hz + first_frame_time_s, or timestamps_file (not both)")
+    if v == "type":
+        return (f"field {_dotted(where)}: found {_found(err.instance)} "
+                f"({type(err.instance).__name__}); expected {err.validator_value}")
+    if v == "enum":
+        return (f"field {_dotted(where)}: found {_found(err.instance)}; expected one of "
+                f"{', '.join(map(str, err.validator_value))}")
+    if v == "pattern":
+        return (f"field {_dotted(where)}: found {_found(err.instance)}; expected only letters, "
+                f"digits, '_', '.' or '-'")
+    if v in ("minLength", "minItems"):
+        return f"field {_dotted(where)}: found {_found(err.instance)}; expected a non-empty value"
+    if v in ("minimum", "exclusiveMinimum"):
+        return f"field {_dotted(where)}: found {_found(err.instance)}; expected > {err.validator_value}"
+    return f"field {_dotted(where)}: found {_found(err.instance)}; expected: {err.message}"
+
+
+def _physical_checks(m: dict[str, Any]) -> list[str]:
+    """Cross-field and physical-sense checks that JSON schema cannot express."""
+    out: list[str] = []
+
+    def need(ok: bool, field: str, found: Any, expected: str) -> None:
+        if not ok:
+            out.append(f"field {field}: found {_found(found)}; expected {expected}")
+
+    g = m["geometry"]
+    for key in ("length_mm", "width_mm", "height_mm", "support_span_mm", "load_span_mm"):
+        need(g[key] > 0, f"geometry.{key}", g[key], "a positive length in mm")
+    if g["support_span_mm"] > 0 and g["load_span_mm"] > 0:
+        need(g["load_span_mm"] < g["support_span_mm"], "geometry.load_span_mm", g["load_span_mm"],
+             f"less than geometry.support_span_mm = {g['support_span_mm']} (four-point bending "
+             f"has its load points inside the supports)")
+        need(g["support_span_mm"] <= g["length_mm"], "geometry.support_span_mm",
+             g["support_span_mm"], f"at most geometry.length_mm = {g['length_mm']} (the beam "
+             f"must rest on both supports)")
+    v = m["vacuum_kPa"]
+    need(0 <= v <= ATMOSPHERE_KPA, "vacuum_kPa", v,
+         f"a gauge vacuum between 0 and {ATMOSPHERE_KPA} kPa (below ambient)")
+    skin = m["specimen"]["skin_thickness_mm"]
+    need(skin < g["height_mm"] / 2, "specimen.skin_thickness_mm", skin,
+         f"less than half of geometry.height_mm = {g['height_mm']}")
+    cam = m["camera"]
+    need(cam["pixel_size_mm"] > 0, "camera.pixel_size_mm", cam["pixel_size_mm"],
+         "a positive size in mm per pixel")
+    if "frame_rate_Hz" in cam:
+        need(cam["frame_rate_Hz"] > 0, "camera.frame_rate_Hz", cam["frame_rate_Hz"],
+             "a positive frame rate in Hz")
+    need(m["images"]["count"] >= 1, "images.count", m["images"]["count"], "at least 1 frame")
+    r = m["roi"]
+    for ax in ("x", "y"):
+        lo, hi = r[f"{ax}_min_px"], r[f"{ax}_max_px"]
+        need(lo >= 0, f"roi.{ax}_min_px", lo, "a pixel index >= 0")
+        need(hi > lo, f"roi.{ax}_max_px", hi, f"greater than roi.{ax}_min_px = {lo}")
+    vg = m.get("video_gauge")
+    if vg:
+        for i, line in enumerate(vg["lines"]):
+            need(abs(line["y_mm"]) <= g["height_mm"] / 2, f"video_gauge.lines.{i}.y_mm",
+                 line["y_mm"], f"within +-{g['height_mm'] / 2} mm (half the beam height)")
+            need(line["x_to_mm"] > line["x_from_mm"], f"video_gauge.lines.{i}.x_to_mm",
+                 line["x_to_mm"], f"greater than x_from_mm = {line['x_from_mm']}")
+    return out
+
+
+def validate_manifest(mapping: Any, *, source: str | Path = MANIFEST_NAME) -> dict[str, Any]:
+    """Validate a manifest mapping (schema, then physics); return it unchanged.
+
+    Raises ManifestError listing every problem found, one per line, each prefixed by ``source``.
+    """
+    if not isinstance(mapping, dict):
+        raise ManifestError(f"{source}: found {type(mapping).__name__}; expected a YAML mapping "
+                            f"of keys (test_id, specimen, geometry, ...)")
+    validator = jsonschema.Draft202012Validator(manifest_schema())
+    errors = sorted(validator.iter_errors(mapping), key=lambda e: (list(e.absolute_path), e.validator))
+    msgs = [_schema_message(e) for e in errors]
+    if not msgs:
+        msgs = _physical_checks(mapping)
+    if msgs:
+        raise ManifestError("\n".join(f"{source}: {m}" for m in dict.fromkeys(msgs)))
+    return mapping
+
+
+def load_manifest(test_dir: str | Path) -> dict[str, Any]:
+    """Read and validate ``<test_dir>/manifest.yaml``."""
+    path = Path(test_dir) / MANIFEST_NAME
+    if not path.is_file():
+        raise ManifestError(f"{path}: missing; expected a manifest.yaml in the test folder "
+                            f"(see the README section 'Raw data layout')")
+    try:
+        with open(path, encoding="utf-8") as fh:
+            mapping = yaml.safe_load(fh)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}: " if mark else ""
+        raise ManifestError(f"{path}: {where}not valid YAML ({getattr(exc, 'problem', exc)})") from None
+    except UnicodeDecodeError:
+        raise ManifestError(f"{path}: not UTF-8; expected a UTF-8 YAML file") from None
+    return validate_manifest(mapping, source=path)
+
+
+def check_roi_in_image(manifest: dict[str, Any], shape: tuple[int, int], *,
+                       source: str | Path = MANIFEST_NAME) -> None:
+    """ROI and specimen origin must lie inside a ``(rows, cols)`` image."""
+    rows, cols = shape
+    r, o = manifest["roi"], manifest["specimen_origin_px"]
+    problems = []
+    for key, limit in (("x_max_px", cols), ("y_max_px", rows)):
+        if r[key] > limit - 1:
+            problems.append(f"field roi.{key}: found {r[key]}; expected at most {limit - 1} "
+                            f"(the images are {rows} rows x {cols} columns)")
+    for key, limit in (("x_px", cols), ("y_px", rows)):
+        if not 0 <= o[key] <= limit - 1:
+            problems.append(f"field specimen_origin_px.{key}: found {o[key]}; expected within "
+                            f"0..{limit - 1} (the images are {rows} rows x {cols} columns)")
+    if problems:
+        raise ManifestError("\n".join(f"{source}: {p}" for p in problems))
+
+
+def declared_files(test_dir: str | Path) -> list[str]:
+    """Existing raw files a test folder's ingest reads, for workflow dependencies.
+
+    Uses the manifest's file names and image pattern when the manifest parses; otherwise (a
+    broken manifest must fail its own job, not the workflow's DAG) every file of the folder.
+    Only existing files are returned, so a missing one is reported by the ingest job itself.
+    """
+    from vppdic.io.images import natural_key
+
+    test_dir = Path(test_dir)
+    files: list[Path] = [test_dir / MANIFEST_NAME]
+    try:
+        with open(files[0], encoding="utf-8") as fh:
+            m = yaml.safe_load(fh)
+        named = [m["load_log"]["file"], m["pressure_log"]["file"]]
+        named += [m[s][k] for s, k in (("camera", "timestamps_file"), ("video_gauge", "file"))
+                  if isinstance(m.get(s), dict) and k in m[s]]
+        files += [test_dir / str(n) for n in named]
+        img_dir = test_dir / str(m["images"]["folder"])
+        files += sorted(img_dir.glob(str(m["images"]["pattern"])), key=lambda p: natural_key(p.name))
+    except Exception:  # noqa: BLE001 - any damage: depend on the whole folder instead
+        files += sorted(p for p in test_dir.rglob("*") if p.is_file()
+                        and not any(part.startswith(".") for part in p.relative_to(test_dir).parts))
+    return [str(p) for p in dict.fromkeys(files) if p.is_file()]
+
+
+def ingest_inputs_for(tests: Mapping[str, Any], wildcards: Any) -> list[str]:
+    """Snakemake input function body of the ingest rule (bind ``tests`` with functools.partial).
+
+    Synthetic tests depend on their synth outputs (manifest.yaml, load.csv, pressure.csv),
+    lab tests on :func:`declared_files` of their raw folder.
+    """
+    src = tests[wildcards.test]
+    if src.synthetic:
+        return [f"{src.folder}/manifest.yaml", f"{src.folder}/load.csv", f"{src.folder}/pressure.csv"]
+    return declared_files(src.folder)

@@ -1,0 +1,254 @@
+"""Shared machinery of the lab-log readers: strict decoding, delimiter sniffing, header and
+unit detection, and numeric parsing that names the file, line and column of every problem.
+
+A lab CSV is seen as: free lines (metadata ``key,value[,unit]``, result tables, blank lines),
+then one *header row* (column names, units either inline as ``Name (unit)`` / ``Name [unit]``
+or on the next row as ``(unit)``), then the data rows until the end of the file. The header
+chosen is the LAST text row followed by a numeric row, so a results table exported before the
+raw data is skipped. Line numbers in messages are 1-based lines of the file.
+"""
+from __future__ import annotations
+
+import csv
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+#: single-byte Windows code pages a localized load-frame PC may write
+SUGGESTED_ENCODINGS = ("cp1252", "cp1250")
+#: cell texts read as a missing value (the row is then counted and dropped by the readers)
+NAN_TEXTS = frozenset({"", "nan", "NaN", "NAN", "-nan", "n/a", "N/A", "NA", "-", "--", "null"})
+
+_UNIT_CELL = re.compile(r"^\s*[\(\[]\s*(?P<unit>[^\)\]]*?)\s*[\)\]]\s*$")
+_INLINE_UNIT = re.compile(r"^(?P<name>.*?)\s*[\(\[]\s*(?P<unit>[^\)\]]*?)\s*[\)\]]\s*$")
+_SPACES = re.compile(r"[\s\u00a0\u202f']")
+
+
+class LogFormatError(ValueError):
+    """A lab log could not be read; the message names file, line and field."""
+
+
+def decode_text(path: Path, encoding: str | None) -> tuple[str, str]:
+    """Decode a lab file strictly and reject decodes that only *look* successful.
+
+    ``encoding=None`` accepts UTF-8 (with or without BOM) only; anything else must be named,
+    because cp1250 and cp1252 both decode almost any byte string without error. With an
+    explicit encoding the text is checked for U+FFFD replacement characters, C1 control
+    characters and UTF-8 mojibake (e.g. ``Ã©`` for ``é``). Returns (text, encoding used).
+    """
+    raw = path.read_bytes()
+    if encoding is None:
+        try:
+            return raw.decode("utf-8-sig"), "utf-8"
+        except UnicodeDecodeError as exc:
+            line = raw[:exc.start].count(b"\n") + 1
+            bad = raw[exc.start:exc.start + 1]
+            opts = []
+            for enc in SUGGESTED_ENCODINGS:
+                try:
+                    shown = raw.splitlines()[line - 1].decode(enc)
+                    opts.append(f"{enc} reads it as {shown.strip()[:60]!r}")
+                except UnicodeDecodeError:
+                    pass
+            raise LogFormatError(
+                f"{path}: line {line}: byte {bad!r} is not UTF-8; the file was written in a "
+                f"local code page. Give its encoding (manifest load_log.encoding / "
+                f"encoding=...), e.g. {' or '.join(SUGGESTED_ENCODINGS)}"
+                + (f" ({'; '.join(opts)})" if opts else "")) from None
+    try:
+        text = raw.decode(encoding)
+    except LookupError:
+        raise LogFormatError(f"{path}: unknown encoding {encoding!r}; expected a Python codec "
+                             f"name such as utf-8, cp1252 or cp1250") from None
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise LogFormatError(f"{path}: line {line}: byte {raw[exc.start:exc.start + 1]!r} is not "
+                             f"valid {encoding}; the file is in another encoding (try utf-8, "
+                             f"{', '.join(SUGGESTED_ENCODINGS)})") from None
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        if "\ufffd" in line:
+            raise LogFormatError(f"{path}: line {lineno}: contains U+FFFD replacement characters "
+                                 f"({line.strip()[:60]!r}): the file was damaged by an earlier "
+                                 f"bad conversion; re-export it from the load-frame software")
+        if re.search("[\u0080-\u009f]", line):
+            raise LogFormatError(f"{path}: line {lineno}: decoding as {encoding} gives control "
+                                 f"characters ({line.strip()[:60]!r}); this is not the file's "
+                                 f"encoding (try utf-8 or {', '.join(SUGGESTED_ENCODINGS)})")
+        if not encoding.lower().replace("-", "").replace("_", "").startswith("utf") \
+                and _is_utf8_mojibake(line, encoding):
+            raise LogFormatError(f"{path}: line {lineno}: decoding as {encoding} gives mojibake "
+                                 f"({line.strip()[:60]!r}); the file is UTF-8: drop the "
+                                 f"encoding option (or pass encoding='utf-8')")
+    return text, encoding
+
+
+def _is_utf8_mojibake(line: str, encoding: str) -> bool:
+    """True when the non-ASCII bytes of ``line`` (in ``encoding``) are valid UTF-8 sequences.
+
+    Text really written in a single-byte code page almost never forms valid multi-byte UTF-8
+    (``é`` is the lone byte 0xE9), whereas a UTF-8 file read as cp1252 always does (``Ã©``).
+    """
+    raw = line.encode(encoding, errors="replace")
+    if all(b < 0x80 for b in raw):
+        return False
+    try:
+        raw.decode("utf-8")
+        return True
+    except UnicodeDecodeError:
+        return False
+
+
+def sniff_delimiter(lines: list[str]) -> str:
+    """``;`` or tab if most non-blank lines of the last part of the file contain it, else ``,``."""
+    tail = [ln for ln in lines if ln.strip()][-50:]
+    for delim in (";", "\t"):
+        if tail and sum(delim in ln for ln in tail) >= 0.8 * len(tail):
+            return delim
+    return ","
+
+
+def split_unit(cell: str) -> tuple[str, str | None]:
+    """``"Extension (mm)"`` -> ``("Extension", "mm")``; no bracketed unit -> ``(cell, None)``."""
+    m = _INLINE_UNIT.match(cell)
+    if m and m.group("name").strip():
+        return m.group("name").strip(), m.group("unit")
+    return cell.strip(), None
+
+
+def _numeric_like(cell: str, decimal: str) -> bool:
+    s = _SPACES.sub("", cell)
+    if decimal == ",":
+        s = s.replace(".", "").replace(",", ".")
+    else:
+        s = s.replace(",", "")
+    try:
+        float(s)
+        return True
+    except ValueError:
+        return False
+
+
+@dataclass
+class Table:
+    """A located data table of a lab file (all cells still text)."""
+
+    path: Path
+    encoding: str
+    delimiter: str
+    decimal: str
+    header_line: int  #: 1-based line of the header row
+    names: list[str]  #: column names without units
+    units: list[str | None]  #: unit per column (None when the header gives none)
+    rows: list[list[str]]  #: data rows (text cells)
+    row_lines: list[int]  #: 1-based file line of each data row
+    pre_rows: list[tuple[int, list[str]]] = field(default_factory=list)  #: rows before header
+
+
+def locate_table(path: str | Path, *, encoding: str | None = None) -> Table:
+    """Decode ``path`` and find its data table (see the module docstring for the rule)."""
+    path = Path(path)
+    text, used = decode_text(path, encoding)
+    lines = text.splitlines()
+    if not any(ln.strip() for ln in lines):
+        raise LogFormatError(f"{path}: the file is empty; expected a header row and data rows")
+    delim = sniff_delimiter(lines)
+    rows = list(csv.reader(lines, delimiter=delim, skipinitialspace=True))
+    cells = [[c.strip() for c in r] for r in rows]
+    nonblank = [(i, r) for i, r in enumerate(cells) if any(r)]
+    data_cells = [c for _, r in nonblank[-50:] for c in r if c]
+    decimal = "," if delim != "," and any("," in c for c in data_cells) else "."
+
+    def is_text_row(r):
+        filled = [c for c in r if c]
+        return len(filled) >= 2 and not any(_numeric_like(c, decimal) for c in filled)
+
+    def is_unit_row(r):
+        filled = [c for c in r if c]
+        return bool(filled) and all(_UNIT_CELL.match(c) for c in filled)
+
+    def is_numeric_row(r):
+        filled = [c for c in r if c]
+        return len(filled) >= 2 and sum(_numeric_like(c, decimal) for c in filled) >= len(filled) / 2
+
+    header = None
+    for k in range(len(nonblank) - 1, -1, -1):
+        i, r = nonblank[k]
+        if not is_text_row(r) or is_unit_row(r):
+            continue
+        nxt = nonblank[k + 1][1] if k + 1 < len(nonblank) else None
+        if nxt is not None and is_unit_row(nxt):
+            nxt = nonblank[k + 2][1] if k + 2 < len(nonblank) else None
+        if nxt is None or is_numeric_row(nxt):
+            header = k
+            break
+    if header is None:
+        raise LogFormatError(f"{path}: no header row found; expected a row of column names "
+                             f"(e.g. 'Time,Extension,Load') followed by numeric data rows")
+    hi, hrow = nonblank[header]
+    names, units = zip(*(split_unit(c) for c in hrow)) if hrow else ((), ())
+    names, units = list(names), list(units)
+    first = header + 1
+    if first < len(nonblank) and is_unit_row(nonblank[first][1]):
+        urow = nonblank[first][1]
+        for j, c in enumerate(urow[:len(names)]):
+            m = _UNIT_CELL.match(c)
+            if m:
+                units[j] = m.group("unit")
+        first += 1
+    data = nonblank[first:]
+    return Table(path=path, encoding=used, delimiter=delim, decimal=decimal, header_line=hi + 1,
+                 names=names, units=units, rows=[r for _, r in data],
+                 row_lines=[i + 1 for i, _ in data], pre_rows=[(i + 1, r) for i, r in nonblank[:header]])
+
+
+def parse_column(table: Table, j: int) -> np.ndarray:
+    """Column ``j`` of the table as float64; empty / NaN-like cells become NaN.
+
+    Raises LogFormatError naming the line, the column and the text when a cell is not a
+    number, or when a row is too short to have column ``j``.
+    """
+    name = table.names[j]
+    cells = []
+    for line, r in zip(table.row_lines, table.rows):
+        if j >= len(r):
+            raise LogFormatError(f"{table.path}: line {line}: row has {len(r)} fields but column "
+                                 f"{name!r} is field {j + 1}; expected {len(table.names)} fields "
+                                 f"as in the header (line {table.header_line})")
+        cells.append(r[j])
+    s = pd.Series(cells, dtype=object).astype(str).str.replace(_SPACES, "", regex=True)
+    if table.decimal == ",":
+        s = s.str.replace(".", "", regex=False).str.replace(",", ".", regex=False)
+    else:
+        s = s.str.replace(",", "", regex=False)
+    nan_like = pd.Series([c.strip() in NAN_TEXTS for c in cells], dtype=bool)
+    values = pd.to_numeric(s.where(~nan_like, "nan"), errors="coerce").to_numpy(dtype=float, copy=True)
+    bad = np.flatnonzero(np.isnan(values) & ~nan_like.to_numpy())
+    if bad.size:
+        k = int(bad[0])
+        example = "1424.86 or \"1,424.86\"" if table.decimal == "." else "1424,86"
+        raise LogFormatError(f"{table.path}: line {table.row_lines[k]}: column {name!r}: cannot "
+                             f"read {cells[k]!r} as a number; expected a number like {example}"
+                             + (f" ({bad.size} such cells)" if bad.size > 1 else ""))
+    return values
+
+
+def check_time(path: Path, time: np.ndarray, lines: list[int], name: str = "time") -> None:
+    """Require strictly increasing time; name the first offending line."""
+    if time.size == 0:
+        return
+    d = np.diff(time)
+    bad = np.flatnonzero(d <= 0)
+    if bad.size:
+        k = int(bad[0])
+        if d[k] == 0:
+            raise LogFormatError(f"{path}: line {lines[k + 1]}: {name} {time[k + 1]:g} s repeats "
+                                 f"line {lines[k]}; expected strictly increasing time "
+                                 f"(duplicated rows must be removed at the source)")
+        raise LogFormatError(f"{path}: line {lines[k + 1]}: {name} goes backwards from "
+                             f"{time[k]:g} s (line {lines[k]}) to {time[k + 1]:g} s; expected "
+                             f"strictly increasing time")

@@ -21,3 +21,51 @@ def displacement_dataset(u, v, x, y, *, subset_px=25, frames=False, **attrs):
     return ds
 
 
+
+
+def beam_sequence(*, kappa, y_na, eyy, p=0.05, height_mm=40.0, half_span_mm=30.0,
+                  margin_mm=1.0, step=8.0, noise_px=0.0, seed=0):
+    """Exact pure bending about a moving neutral axis plus uniform transverse strain.
+
+    Specimen frame: U = -kappa (Y - Y_na) X, V = kappa X^2 / 2 + c Y, so that
+    exx = -kappa (Y - Y_na), eyy = c, exy = 0 and the thinning h0 - h = -c h.
+    Returns (dataset on (frame, y, x) in px, origin_x_px, origin_y_px).
+    """
+    ox, oy = 700.0, 500.0
+    nx = int(2 * half_span_mm / p / step) + 1
+    ny = int((height_mm - 2 * margin_mm) / p / step) + 1
+    x = ox - (nx - 1) / 2 * step + step * np.arange(nx)
+    y = oy - (ny - 1) / 2 * step + step * np.arange(ny)
+    Xp, Yp = np.meshgrid(x, y)
+    X, Y = (Xp - ox) * p, -(Yp - oy) * p
+    k = np.asarray(kappa, float)[:, None, None]
+    yn = np.asarray(y_na, float)[:, None, None]
+    c = np.asarray(eyy, float)[:, None, None]
+    U = -k * (Y - yn) * X
+    V = 0.5 * k * X**2 + c * Y
+    u, v = U / p, -V / p
+    if noise_px:
+        rng = np.random.default_rng(seed)
+        u = u + rng.normal(0, noise_px, u.shape)
+        v = v + rng.normal(0, noise_px, v.shape)
+    ds = displacement_dataset(u, v, x, y, frames=True, pixel_size_mm=p, origin_x_px=ox,
+                              origin_y_px=oy)
+    ds["status"] = (("frame", "y", "x"), np.zeros(u.shape, np.uint8), {"units": "1"})
+    ds["frame_time_s"] = ("frame", np.arange(u.shape[0], dtype=float), {"units": "s"})
+    return ds, ox, oy
+
+
+def ingest_dataset(n_frames, *, p, ox, oy, height_mm=40.0, manifest=None, test_folder=""):
+    """A minimal results/ingest/<test>.nc per the common contract."""
+    import json
+    t = np.arange(n_frames, dtype=float)
+    ds = xr.Dataset({
+        "frame_time_s": ("frame", t, {"units": "s"}),
+        "frame_load_N": ("frame", 5.0 * t, {"units": "N"}),
+        "frame_displacement_mm": ("frame", 2.0 * t, {"units": "mm"})})
+    ds.attrs.update({"test_id": "beam-test", "test_folder": test_folder,
+                     "manifest_json": json.dumps(manifest or {}), "height_mm": height_mm,
+                     "width_mm": 120.0, "length_mm": 580.0, "support_span_mm": 480.0,
+                     "load_span_mm": 240.0, "pixel_size_mm": p, "origin_x_px": ox,
+                     "origin_y_px": oy})
+    return ds

@@ -1,0 +1,87 @@
+"""Strain and profiles stages on exact analytic beam sequences (files in, files out)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from vppdic.config import StrainConfig
+from vppdic.io import write_dataset
+from vppdic.stages.strain import run_profiles, run_strain
+from vppdic.status import Status
+from strain_cases import beam_sequence, ingest_dataset
+
+H, P = 40.0, 0.05
+KAPPA = np.array([0.0, 1e-4, 2e-4, 3e-4, 4e-4])
+YNA = np.array([0.0, 0.5, 1.0, 2.0, 3.0])
+EYY = np.array([0.0, -5e-4, -1e-3, -1.5e-3, -2e-3])
+
+
+@pytest.fixture(scope="module")
+def stage_files(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("stage")
+    dic, ox, oy = beam_sequence(kappa=KAPPA, y_na=YNA, eyy=EYY, p=P)
+    (tmp / "vg.csv").write_text("Time (s),Top strain\n" + "\n".join(
+        f"{t},{float(-k * (15.0 - yn) * 1.05)!r}" for t, k, yn in zip(range(5), KAPPA, YNA)) + "\n")
+    manifest = {"video_gauge": {"file": "vg.csv", "time_column": "Time (s)", "lines": [
+        {"name": "top", "column": "Top strain", "y_mm": 15.0, "x_from_mm": -25.0,
+         "x_to_mm": 25.0}]}}
+    ing = ingest_dataset(5, p=P, ox=ox, oy=oy, manifest=manifest, test_folder=str(tmp))
+    write_dataset(dic, tmp / "dic.nc", config={})
+    write_dataset(ing, tmp / "ingest.nc", config={})
+    cfg = StrainConfig()
+    run_strain(tmp / "dic.nc", tmp / "strain.nc", config=cfg)
+    run_profiles(tmp / "strain.nc", tmp / "dic.nc", tmp / "ingest.nc", tmp / "profiles.nc",
+                 config=cfg, figures_dir=tmp / "figures")
+    with xr.open_dataset(tmp / "strain.nc", engine="h5netcdf") as s, \
+            xr.open_dataset(tmp / "profiles.nc", engine="h5netcdf") as pr:
+        return tmp, s.load(), pr.load()
+
+
+def test_strain_file_contract(stage_files):
+    _, s, _ = stage_files
+    assert s.exx.dims == ("frame", "y", "x")
+    for name in ("exx", "eyy", "exy", "valid", "status"):
+        assert name in s and "units" in s[name].attrs
+    assert s.attrs["window_points"] == 9 and s.attrs["vsg_px"] == 89.0
+    assert s.attrs["measure"] == "small"
+    assert "config_json" in s.attrs
+
+
+def test_profiles_recover_exact_kinematics(stage_files):
+    _, _, pr = stage_files
+    assert pr.exx_profile.dims == ("frame", "height")
+    assert np.all(np.diff(pr.height.values) > 0)
+    st = pr.neutral_axis_status.values
+    assert st[0] == Status.FLAT_PROFILE and np.isnan(pr.neutral_axis_mm.values[0])
+    assert (st[1:] == Status.OK).all()
+    np.testing.assert_allclose(pr.neutral_axis_mm.values[1:], YNA[1:], atol=1e-8)
+    np.testing.assert_allclose(pr.curvature_per_mm.values, KAPPA, rtol=1e-9, atol=1e-13)
+    np.testing.assert_allclose(pr.top_strain.values, -KAPPA * (H / 2 - YNA), atol=1e-11)
+    np.testing.assert_allclose(pr.bottom_strain.values, -KAPPA * (-H / 2 - YNA), atol=1e-11)
+    np.testing.assert_allclose(pr.thinning_integral_mm.values, -EYY * H, atol=1e-11)
+    np.testing.assert_allclose(pr.thinning_edges_mm.values, -EYY * H, atol=1e-10)
+    np.testing.assert_allclose(pr.frame_load_N.values, 5.0 * np.arange(5))
+    a = (480.0 - 240.0) / 2
+    np.testing.assert_allclose(pr.moment_Nmm.values, 0.5 * 5.0 * np.arange(5) * a)
+    for name, var in pr.data_vars.items():
+        assert "units" in var.attrs, name
+
+
+def test_virtual_extensometer_and_video_gauge(stage_files):
+    _, _, pr = stage_files
+    assert list(pr.gauge.values) == ["top"]
+    np.testing.assert_allclose(pr.gauge_strain.values[:, 0], -KAPPA * (15.0 - YNA), atol=1e-12)
+    # the export was written as 1.05 x truth: relative error = 1/1.05 - 1 where |strain| >= 1e-3
+    rel = pr.gauge_relative_error.values[:, 0]
+    big = np.abs(KAPPA * (15.0 - YNA)) * 1.05 >= 1e-3
+    np.testing.assert_allclose(rel[big], 1 / 1.05 - 1, rtol=1e-9)
+    assert np.isnan(rel[~big]).all()
+    assert pr.gauge_median_abs_relative_error.values[0] == pytest.approx(1 - 1 / 1.05)
+
+
+def test_figures_written(stage_files):
+    tmp, _, _ = stage_files
+    for name in ("beam-test_strain_maps.png", "beam-test_profiles.png"):
+        f = tmp / "figures" / name
+        assert f.exists() and f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

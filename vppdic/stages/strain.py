@@ -1,0 +1,235 @@
+"""Strain and profiles stages (design 5.4; paper Sec. II.B, Figs. 6-7).
+
+``run_strain``: ``results/dic/<test>.nc`` -> ``results/strain/<test>.nc`` (image frame).
+``run_profiles``: strain + DIC + ingest -> ``results/profiles/<test>.nc`` (specimen frame,
+dims ``(frame, height)`` and ``(frame,)``, plus virtual extensometers on ``(frame, gauge)``)
+and the Figs. 6-7 style PNGs.
+"""
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from vppdic import units
+from vppdic.config import StrainConfig
+from vppdic.io import write_dataset
+from vppdic.mechanics.fourpoint import moment_constant_region, shear_span_mm
+from vppdic.status import Status, flag_attrs
+from vppdic.strain import profiles as pr
+from vppdic.strain.extensometer import GaugeLine, default_lines, line_strain, relative_error
+from vppdic.strain.field import strain_field
+from vppdic.strain.frames import to_specimen_frame
+
+log = logging.getLogger(__name__)
+
+__all__ = ["run_strain", "run_profiles", "compute_profiles"]
+
+
+def _as_sequence(ds: xr.Dataset) -> xr.Dataset:
+    key = "u" if "u" in ds else "exx"
+    return ds if "frame" in ds[key].dims else ds.expand_dims(frame=[0])
+
+
+def run_strain(dic_nc, out_nc, *, config: StrainConfig) -> Path:
+    """Strain field of every DIC frame (local affine fit, :func:`strain_field`)."""
+    with xr.open_dataset(dic_nc, engine="h5netcdf") as src:
+        dic = _as_sequence(src.load())
+    log.info("strain of %s: %s points x %d frames", dic_nc, dic.sizes["y"] * dic.sizes["x"],
+             dic.sizes["frame"])
+    out = strain_field(dic, window=config.window_points, measure=config.measure,
+                       min_valid_fraction=config.min_valid_fraction)
+    if "frame_time_s" in dic:
+        out["frame_time_s"] = dic["frame_time_s"]
+        out["frame_time_s"].attrs.setdefault("units", units.SECOND)
+    for key in ("test_id", "step_px", "shape_function"):
+        if key in dic.attrs:
+            out.attrs.setdefault(key, dic.attrs[key])
+    return write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=[dic_nc])
+
+
+def _gauge_lines(manifest: dict, height_mm: float) -> list[GaugeLine]:
+    vg = manifest.get("video_gauge") or {}
+    lines = vg.get("lines") or []
+    if not lines:
+        return default_lines(height_mm)
+    return [GaugeLine(str(ln["name"]), float(ln["y_mm"]), float(ln["x_from_mm"]),
+                      float(ln["x_to_mm"]), ln.get("column")) for ln in lines]
+
+
+def _video_gauge(manifest: dict, test_folder: str | None):
+    """The video-gauge export as a DataFrame (time_s + one column per line), or None."""
+    vg = manifest.get("video_gauge") or {}
+    if not vg.get("file") or not test_folder:
+        return None, None
+    path = Path(test_folder) / vg["file"]
+    if not path.exists():
+        log.warning("video-gauge file %s named in the manifest is missing", path)
+        return None, None
+    from vppdic.io.videogauge import read_video_gauge
+    return read_video_gauge(path, vg), path
+
+
+def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
+                     pixel_size_mm: float, origin_x_px: float, origin_y_px: float,
+                     config: StrainConfig, lines: list[GaugeLine] | None = None) -> xr.Dataset:
+    """Profiles, neutral axis, curvature, fibre strains, thinning and virtual extensometers.
+
+    No I/O. ``strain``/``dic`` on ``(frame, y, x)``. See :mod:`vppdic.strain.profiles` for
+    definitions; profile rows are sorted by height (bottom first). The profile fit places each
+    row at its band-mean window-centroid height (exact for edge rows with half windows).
+    """
+    conv = dict(pixel_size_mm=pixel_size_mm, origin_x_px=origin_x_px, origin_y_px=origin_y_px)
+    sp = to_specimen_frame(_as_sequence(strain), **conv)
+    dic = _as_sequence(dic)
+    if "status" in dic:
+        dic = dic.assign(u=dic.u.where(dic.status == Status.OK),
+                         v=dic.v.where(dic.status == Status.OK))
+    dsp = to_specimen_frame(dic[["u", "v"]], **conv)
+    order = np.argsort(sp.y.values)
+    sp, dsp = sp.isel(y=order), dsp.isel(y=order)
+    Y, X = sp.y.values, sp.x.values
+    band = config.band_mm
+    exx_m, exx_s, n = pr.band_profiles(sp.exx.values, X, band)
+    eyy_m, eyy_s, _ = pr.band_profiles(sp.eyy.values, X, band)
+    cy = pr.band_profiles(sp.centroid_dy.values, X, band)[0]
+    y_eff = Y[None, :] + np.where(np.isfinite(cy), cy, 0.0)
+    fit = pr.fit_profile(y_eff, exx_m, n, correlated_rows=float(config.window_points))
+    na, na_std, na_status = pr.neutral_axis(fit, height_mm, flat_sigma=config.flat_sigma,
+                                            min_slope_per_mm=config.min_slope_per_mm)
+    top, bottom = pr.fibre_strains(fit, height_mm)
+    cols = np.abs(dsp.x.values) <= 0.5 * band + 1e-9
+    thin_e, y_top, y_bot = pr.thinning_from_edges(dsp.v.values[..., cols], Y, eyy_m, height_mm)
+    thin_i = pr.thinning_from_integral(Y, eyy_m, height_mm)
+    frames = sp.frame.values
+
+    def fvar(a, u, name):
+        return xr.DataArray(np.asarray(a, float), dims=("frame",), attrs={"units": u, "long_name": name})
+
+    def pvar(a, name):
+        return xr.DataArray(a, dims=("frame", "height"),
+                            attrs={"units": units.DIMENSIONLESS, "long_name": name})
+
+    out = xr.Dataset(
+        {"exx_profile": pvar(exx_m, f"band mean of exx over |X| <= {band / 2} mm"),
+         "eyy_profile": pvar(eyy_m, f"band mean of eyy over |X| <= {band / 2} mm"),
+         "exx_std": pvar(exx_s, "std of exx over the band"),
+         "eyy_std": pvar(eyy_s, "std of eyy over the band"),
+         "profile_points": xr.DataArray(n.astype(np.int32), dims=("frame", "height"), attrs={
+             "units": units.DIMENSIONLESS, "long_name": "valid strain points per row in the band"}),
+         "neutral_axis_mm": fvar(na, units.MILLIMETRE, "neutral-axis height (zero of the linear "
+                                                       "fit of exx(Y)), up from mid-height"),
+         "neutral_axis_std_mm": fvar(na_std, units.MILLIMETRE, "neutral-axis standard uncertainty"),
+         "neutral_axis_status": xr.DataArray(na_status, dims=("frame",), attrs=flag_attrs()),
+         "curvature_per_mm": fvar(-fit["slope"], units.PER_MM, "curvature kappa = -d(exx)/dY"),
+         "curvature_std_per_mm": fvar(np.sqrt(fit["var_slope"]), units.PER_MM,
+                                      "curvature standard uncertainty"),
+         "top_strain": fvar(top, units.DIMENSIONLESS, "axial strain at Y = +h/2 (fit extrapolated)"),
+         "bottom_strain": fvar(bottom, units.DIMENSIONLESS,
+                               "axial strain at Y = -h/2 (fit extrapolated)"),
+         "profile_rows": xr.DataArray(fit["rows"].astype(np.int32), dims=("frame",), attrs={
+             "units": units.DIMENSIONLESS, "long_name": "profile rows used by the linear fit"}),
+         "thinning_edges_mm": fvar(thin_e, units.MILLIMETRE, "thinning h0 - h from the edge-row "
+                                   "V difference (+ edge strips), positive = thinner"),
+         "thinning_integral_mm": fvar(thin_i, units.MILLIMETRE, "thinning h0 - h = -integral of "
+                                      "eyy over the height, positive = thinner"),
+         "thinning_difference_mm": fvar(thin_e - thin_i, units.MILLIMETRE,
+                                        "thinning_edges_mm - thinning_integral_mm"),
+         "edge_row_top_mm": fvar(y_top, units.MILLIMETRE, "height of the top valid row"),
+         "edge_row_bottom_mm": fvar(y_bot, units.MILLIMETRE, "height of the bottom valid row")},
+        coords={"frame": frames, "height": ("height", Y, {
+            "units": units.MILLIMETRE, "long_name": "specimen Y up from mid-height"})})
+    lines = lines if lines is not None else default_lines(height_mm)
+    gs = np.stack([line_strain(g, dsp.u.values, dsp.v.values, dsp.x.values, dsp.y.values)
+                   for g in lines], axis=1) if lines else np.zeros((frames.size, 0))
+    out = out.assign_coords(
+        gauge=("gauge", [g.name for g in lines]),
+        gauge_y_mm=("gauge", [g.y_mm for g in lines], {"units": units.MILLIMETRE,
+                                                        "long_name": "gauge line height"}),
+        gauge_x_from_mm=("gauge", [g.x_from_mm for g in lines], {"units": units.MILLIMETRE,
+                                                                 "long_name": "gauge start X"}),
+        gauge_x_to_mm=("gauge", [g.x_to_mm for g in lines], {"units": units.MILLIMETRE,
+                                                             "long_name": "gauge end X"}))
+    out["gauge_strain"] = xr.DataArray(gs, dims=("frame", "gauge"), attrs={
+        "units": units.DIMENSIONLESS,
+        "long_name": "virtual extensometer engineering strain (L - L0)/L0 from the DIC"})
+    out.attrs.update({
+        "band_mm": float(band), "window_points": int(config.window_points),
+        "vsg_px": float(strain.attrs.get("vsg_px", np.nan)), "measure": str(strain.attrs.get(
+            "measure", config.measure)), "height_mm": float(height_mm),
+        "pixel_size_mm": float(pixel_size_mm), "origin_x_px": float(origin_x_px),
+        "origin_y_px": float(origin_y_px), "flat_sigma": float(config.flat_sigma),
+        "min_slope_per_mm": float(config.min_slope_per_mm),
+        "edges": "beam edges at Y = +-height_mm/2 about specimen_origin_px (mid-height); "
+                 "fibre strains extrapolate the fit, thinning adds edge strips with the edge "
+                 "rows' eyy",
+    })
+    return out
+
+
+def _frame_log(ingest: xr.Dataset, frames: np.ndarray, name: str) -> np.ndarray:
+    if name not in ingest:
+        return np.full(frames.size, np.nan)
+    vals = np.asarray(ingest[name].values, float)
+    idx = np.asarray(frames, int)
+    if idx.size and (idx.min() < 0 or idx.max() >= vals.size):
+        raise ValueError(f"DIC frame numbers {idx.min()}..{idx.max()} do not index the "
+                         f"{vals.size} ingested frames; re-run the dic stage")
+    return vals[idx]
+
+
+def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
+                 figures_dir=None) -> Path:
+    """Midspan kinematics of one test -> ``results/profiles/<test>.nc`` (+ figures)."""
+    with xr.open_dataset(strain_nc, engine="h5netcdf") as s, \
+            xr.open_dataset(dic_nc, engine="h5netcdf") as d, \
+            xr.open_dataset(ingest_nc, engine="h5netcdf") as g:
+        strain, dic, ingest = s.load(), d.load(), g.load()
+    a = ingest.attrs
+    manifest = json.loads(a.get("manifest_json", "{}"))
+    height = float(a["height_mm"])
+    lines = _gauge_lines(manifest, height)
+    out = compute_profiles(strain, dic, height_mm=height, pixel_size_mm=float(a["pixel_size_mm"]),
+                           origin_x_px=float(a["origin_x_px"]), origin_y_px=float(a["origin_y_px"]),
+                           config=config, lines=lines)
+    frames = out.frame.values
+    load = _frame_log(ingest, frames, "frame_load_N")
+    out["frame_load_N"] = ("frame", load, {"units": units.NEWTON, "long_name": "load at the frame"})
+    out["frame_displacement_mm"] = ("frame", _frame_log(ingest, frames, "frame_displacement_mm"),
+                                    {"units": units.MILLIMETRE, "long_name": "crosshead "
+                                     "displacement at the frame"})
+    times = _frame_log(ingest, frames, "frame_time_s")
+    out["frame_time_s"] = ("frame", times, {"units": units.SECOND, "long_name": "frame time"})
+    a_mm = shear_span_mm(float(a["support_span_mm"]), float(a["load_span_mm"]))
+    out["moment_Nmm"] = ("frame", moment_constant_region(load, a_mm), {
+        "units": units.N_MM, "long_name": "moment in the constant region M = P a / 2"})
+    inputs = [strain_nc, dic_nc, ingest_nc]
+    vg, vg_path = _video_gauge(manifest, a.get("test_folder"))
+    if vg is not None:
+        inputs.append(vg_path)
+        ref = np.stack([np.interp(times, vg["time_s"].to_numpy(), vg[g.name].to_numpy(),
+                                  left=np.nan, right=np.nan) for g in lines], axis=1)
+        rel = np.empty_like(ref)
+        summary = []
+        for j in range(len(lines)):
+            rel[:, j], m = relative_error(out["gauge_strain"].values[:, j], ref[:, j])
+            summary.append(m)
+        out["videogauge_strain"] = (("frame", "gauge"), ref, {
+            "units": units.DIMENSIONLESS, "long_name": "video-gauge strain at the frame times"})
+        out["gauge_relative_error"] = (("frame", "gauge"), rel, {
+            "units": units.DIMENSIONLESS,
+            "long_name": "(DIC - video gauge) / video gauge, where |video gauge| >= 1e-3"})
+        out["gauge_median_abs_relative_error"] = ("gauge", np.array(summary), {
+            "units": units.DIMENSIONLESS, "long_name": "median |relative error| over frames"})
+    out.attrs["test_id"] = str(a.get("test_id", Path(out_nc).stem))
+    path = write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=inputs)
+    if figures_dir is not None:
+        from vppdic.report.kinematics_figures import write_kinematics_figures
+        write_kinematics_figures(strain, out, figures_dir, test_id=out.attrs["test_id"],
+                                 pixel_size_mm=float(a["pixel_size_mm"]),
+                                 origin_x_px=float(a["origin_x_px"]),
+                                 origin_y_px=float(a["origin_y_px"]))
+    return path

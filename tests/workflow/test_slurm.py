@@ -1,0 +1,176 @@
+"""The SLURM profile against a real single-node SLURM on this machine (issue 12).
+
+The fixture starts slurmctld + slurmd + munged with .ci/slurm-setup.sh when `sinfo` does not
+answer, or skips. Test 1 proves that the executor plugin and the profile reach the cluster
+(per-rule threads/memory/runtime as sbatch saw them, array jobs); test 2 runs the demo campaign
+through SLURM and compares every result file with a `--cores 2` run of the same tree.
+"""
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from slurm_fixture import (REPO, scontrol_job, slurm_cluster, slurm_env,  # noqa: E402,F401
+                           slurm_snakemake_args)
+
+pytestmark = pytest.mark.slurm
+
+# The trivial workflow uses the profile's rule names, so the profile's per-rule settings apply:
+# `ingest` (array rule, 1 thread), `strain` (4000 MB, 30 min), `dic` (VPPDIC_SLURM_DIC_THREADS).
+TRIVIAL = r'''
+N = 3
+
+rule all:
+    input: expand("out/strain_{i}.txt", i=range(N)), "out/dic.txt"
+
+rule ingest:
+    output: "out/ingest_{i}.txt"
+    log: "logs/ingest_{i}.log"
+    shell: "echo job=$SLURM_JOB_ID array=${{SLURM_ARRAY_JOB_ID:-none}} cpus=${{SLURM_CPUS_PER_TASK:-unset}} threads={threads} > {output}"
+
+rule strain:
+    input: "out/ingest_{i}.txt"
+    output: "out/strain_{i}.txt"
+    log: "logs/strain_{i}.log"
+    shell: "echo job=$SLURM_JOB_ID array=${{SLURM_ARRAY_JOB_ID:-none}} cpus=${{SLURM_CPUS_PER_TASK:-unset}} threads={threads} > {output}"
+
+rule dic:
+    input: expand("out/ingest_{i}.txt", i=range(N))
+    output: "out/dic.txt"
+    log: "logs/dic.log"
+    shell: "echo job=$SLURM_JOB_ID array=${{SLURM_ARRAY_JOB_ID:-none}} cpus=${{SLURM_CPUS_PER_TASK:-unset}} threads={threads} > {output}"
+'''
+
+
+def _fields(path: Path) -> dict[str, str]:
+    return dict(tok.split("=", 1) for tok in path.read_text().split())
+
+
+def _mem_mb(job: dict[str, str]) -> int:
+    value = job["MinMemoryNode"]
+    assert value.endswith("M"), value
+    return int(value[:-1])
+
+
+def _run(cmd: list[str], cwd: Path, env=None, timeout=600) -> subprocess.CompletedProcess:
+    run = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+    assert run.returncode == 0, f"{' '.join(cmd)} failed:\n{run.stderr[-4000:]}"
+    return run
+
+
+def test_trivial_workflow_runs_through_slurm_with_profile_resources(slurm_cluster, tmp_path):
+    (tmp_path / "Snakefile").write_text(TRIVIAL)
+    env = slurm_env(slurm_cluster)
+    _run([sys.executable, "-m", "snakemake", *slurm_snakemake_args()], tmp_path, env=env)
+
+    ingest = [_fields(tmp_path / f"out/ingest_{i}.txt") for i in range(3)]
+    strain = [_fields(tmp_path / f"out/strain_{i}.txt") for i in range(3)]
+    dic = _fields(tmp_path / "out/dic.txt")
+    # Every job ran inside a SLURM allocation (not as a local fallback), each its own job.
+    ids = [f["job"] for f in ingest + strain] + [dic["job"]]
+    assert all(re.fullmatch(r"\d+", i) for i in ids), ids
+    assert len(set(ids)) == 7
+    # The three ingest jobs were ready together: the profile submits them as one array.
+    assert {f["array"] for f in ingest} != {"none"}
+    assert len({f["array"] for f in ingest}) == 1
+
+    # What sbatch was given, as the controller recorded it (profile set-resources / set-threads).
+    job = scontrol_job(strain[0]["job"])
+    assert job["TimeLimit"] == "00:30:00"
+    assert _mem_mb(job) == pytest.approx(4000, abs=2)  # arrays add ~1 MB for their payload
+    assert job["Partition"] == slurm_cluster
+    assert job["JobState"] == "COMPLETED"
+    dic_threads = int(env["VPPDIC_SLURM_DIC_THREADS"])
+    assert int(dic["cpus"]) == dic_threads and int(dic["threads"]) == dic_threads
+    assert _mem_mb(scontrol_job(dic["job"])) == pytest.approx(6000, abs=2)
+    assert ingest[0]["cpus"] in {"1", "unset"}  # SLURM leaves it unset for 1 CPU
+
+
+# ---------------------------------------------------------------------------------------------
+# Demo campaign: SLURM against --cores 2 in the same copy of the tree.
+
+PROVENANCE_ONLY = {"created_utc", "DIMENSION_LIST", "REFERENCE_LIST"}
+
+
+def _stages_ready() -> str | None:
+    missing = [p.name for p in sorted((REPO / "workflow" / "rules").glob("*.smk"))
+               if p.name not in {"common.smk", "bench.smk"}
+               and not re.search(r"^rule \w+:", p.read_text(), re.M)]
+    return f"stage rules not written yet: {', '.join(missing)}" if missing else None
+
+
+def _copy_tree(dest: Path) -> None:
+    """Copy the working tree as it is (tracked and untracked, not ignored), without results."""
+    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=REPO,
+                           capture_output=True, text=True, check=True).stdout.split("\0")
+    for rel in filter(None, files):
+        src = REPO / rel
+        if rel.startswith("results/") or not src.is_file():
+            continue
+        (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, dest / rel)
+
+
+def _h5_content(path: Path) -> dict[str, object]:
+    """Every dataset's values and every attribute of a netCDF/HDF5 file, minus provenance time."""
+    import h5py
+
+    found: dict[str, object] = {}
+
+    def visit(name, obj):
+        for key, val in obj.attrs.items():
+            if key not in PROVENANCE_ONLY:
+                found[f"{name}@{key}"] = val
+        if isinstance(obj, h5py.Dataset):
+            found[name] = obj[()]
+
+    with h5py.File(path, "r") as f:
+        visit("/", f)
+        f.visititems(visit)
+    return found
+
+
+def _same(a, b) -> bool:
+    a, b = np.asarray(a), np.asarray(b)
+    if a.shape != b.shape or a.dtype.kind != b.dtype.kind:
+        return False
+    if a.dtype.kind in "fc":
+        return bool(np.array_equal(a, b, equal_nan=True))
+    return bool(np.array_equal(a, b))
+
+
+@pytest.mark.slow
+def test_demo_campaign_through_slurm_equals_local_run(slurm_cluster, tmp_path):
+    reason = _stages_ready()
+    if reason:
+        pytest.skip(reason)
+    work = tmp_path / "repo"
+    _copy_tree(work)
+    smk = [sys.executable, "-m", "snakemake"]
+    _run([*smk, "--cores", "2"], work, timeout=900)
+    (work / "results").rename(work / "results_local")
+    _run([*smk, *slurm_snakemake_args()], work, env=slurm_env(slurm_cluster), timeout=900)
+
+    local = sorted(p.relative_to(work / "results_local")
+                   for p in (work / "results_local").rglob("*") if p.is_file())
+    remote = sorted(p.relative_to(work / "results")
+                    for p in (work / "results").rglob("*") if p.is_file())
+    local = [p for p in local if not str(p).startswith("logs/")]
+    remote = [p for p in remote if not str(p).startswith("logs/")]
+    assert remote == local
+    data = [p for p in local if p.suffix in {".nc", ".h5"}]
+    assert data, "the demo campaign wrote no netCDF/HDF5 results"
+    for rel in data:
+        a, b = _h5_content(work / "results_local" / rel), _h5_content(work / "results" / rel)
+        assert sorted(a) == sorted(b), rel
+        differ = [k for k in a if not _same(a[k], b[k])]
+        assert not differ, f"{rel}: SLURM and --cores 2 differ in {differ[:10]}"
+    for rel in (p for p in local if p.suffix == ".csv"):
+        assert (work / "results" / rel).read_bytes() == (work / "results_local" / rel).read_bytes()

@@ -1,1 +1,46 @@
-# strain stage rules (filled by the strain issue)
+# Strain and profiles stages: results/dic/{test}.nc -> results/strain/{test}.nc (image frame)
+# -> results/profiles/{test}.nc (specimen frame: midspan profiles, neutral axis, curvature,
+# thinning, virtual extensometers) + Figs. 6-7 style PNGs under results/figures/.
+# Both rules read the "strain" config section; bumping CODE_VERSIONS of strain or profiles re-runs them.
+
+
+rule strain:
+    input:
+        dic="results/dic/{test}.nc",
+    output:
+        nc="results/strain/{test}.nc",
+    params:
+        code=CODE_VERSIONS["strain"],
+        cfg=section_json("strain"),
+    log:
+        "results/logs/strain/{test}.log",
+    conda:
+        "../envs/vppdic.yaml"
+    script:
+        "../scripts/strain.py"
+
+
+rule profiles:
+    input:
+        strain="results/strain/{test}.nc",
+        dic="results/dic/{test}.nc",
+        ingest="results/ingest/{test}.nc",
+    output:
+        nc="results/profiles/{test}.nc",
+        maps="results/figures/{test}_strain_maps.png",
+        profiles="results/figures/{test}_profiles.png",
+    params:
+        code=CODE_VERSIONS["profiles"],
+        cfg=section_json("strain"),
+    log:
+        "results/logs/profiles/{test}.log",
+    conda:
+        "../envs/vppdic.yaml"
+    script:
+        "../scripts/profiles.py"
+
+
+ALL_TARGETS.extend(expand("results/strain/{test}.nc", test=TEST_IDS))
+ALL_TARGETS.extend(expand("results/profiles/{test}.nc", test=TEST_IDS))
+ALL_TARGETS.extend(expand("results/figures/{test}_strain_maps.png", test=TEST_IDS))
+ALL_TARGETS.extend(expand("results/figures/{test}_profiles.png", test=TEST_IDS))

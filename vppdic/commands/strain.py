@@ -1,0 +1,57 @@
+"""``vppdic strain DIC.nc OUT.nc`` and ``vppdic profiles STRAIN.nc DIC.nc INGEST.nc OUT.nc``."""
+from __future__ import annotations
+
+import yaml
+
+from vppdic.config import StrainConfig
+
+
+def _config(args) -> StrainConfig:
+    cfg = {}
+    if args.config:
+        with open(args.config, encoding="utf-8") as fh:
+            cfg = dict((yaml.safe_load(fh) or {}).get("strain") or {})
+    if getattr(args, "window", None):
+        cfg["window_points"] = args.window
+    if getattr(args, "measure", None):
+        cfg["measure"] = args.measure
+    if getattr(args, "band_mm", None):
+        cfg["band_mm"] = args.band_mm
+    return StrainConfig.from_mapping(cfg)
+
+
+def _run_strain(args) -> int:
+    from vppdic.stages.strain import run_strain
+
+    print(run_strain(args.dic_nc, args.out_nc, config=_config(args)))
+    return 0
+
+
+def _run_profiles(args) -> int:
+    from vppdic.stages.strain import run_profiles
+
+    print(run_profiles(args.strain_nc, args.dic_nc, args.ingest_nc, args.out_nc,
+                       config=_config(args), figures_dir=args.figures_dir))
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("strain", help="strain field (exx, eyy, exy) of a DIC result by local "
+                                      "affine fits")
+    p.add_argument("dic_nc", metavar="DIC.nc", help="results/dic/<test>.nc")
+    p.add_argument("out_nc", metavar="OUT.nc", help="output strain netCDF (written atomically)")
+    p.add_argument("--config", default=None, help="workflow config YAML (its strain section)")
+    p.add_argument("--window", type=int, default=0, help="fit window, points per side (odd)")
+    p.add_argument("--measure", choices=["small", "green-lagrange"], default=None)
+    p.set_defaults(func=_run_strain)
+
+    q = sub.add_parser("profiles", help="midspan profiles, neutral axis, curvature, thinning, "
+                                        "virtual extensometers (+ figures)")
+    q.add_argument("strain_nc", metavar="STRAIN.nc", help="results/strain/<test>.nc")
+    q.add_argument("dic_nc", metavar="DIC.nc", help="results/dic/<test>.nc")
+    q.add_argument("ingest_nc", metavar="INGEST.nc", help="results/ingest/<test>.nc")
+    q.add_argument("out_nc", metavar="OUT.nc", help="output profiles netCDF")
+    q.add_argument("--config", default=None, help="workflow config YAML (its strain section)")
+    q.add_argument("--band-mm", type=float, default=0.0, help="midspan band width [mm]")
+    q.add_argument("--figures-dir", default=None, help="write the strain-map/profile PNGs here")
+    q.set_defaults(func=_run_profiles)

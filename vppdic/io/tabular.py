@@ -173,7 +173,7 @@ def locate_table(path: str | Path, *, encoding: str | None = None) -> Table:
 
     def is_numeric_row(r):
         filled = [c for c in r if c]
-        return len(filled) >= 2 and sum(_numeric_like(c, decimal) for c in filled) >= len(filled) / 2
+        return bool(filled) and sum(_numeric_like(c, decimal) for c in filled) >= len(filled) / 2
 
     header = None
     for k in range(len(nonblank) - 1, -1, -1):

@@ -311,7 +311,7 @@ def _solve_nu(target_hat, a, L, method, n_nodes, which, iterations=80):
     Bracketed on s = log(nu) with the residual in log(deflection) (nearly linear in s: the
     deflection grows like nu^-2 near the plateau): a grid of 64 values of s gives the bracket,
     then vectorised Illinois (regula falsi with the Illinois halving) keeps it until the bracket
-    is below 1e-13 or the relative deflection residual below 1e-15.
+    is below 1e-14 (relative) or the relative deflection residual below 1e-14.
     """
     idx = 0 if which == "load_point" else 1
 

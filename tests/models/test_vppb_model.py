@@ -223,3 +223,12 @@ def test_mohr_coulomb_q_star_unit_finding():
     ext = vppb.q_star_mohr_coulomb_kPa(vac, phi_deg=16.5, cohesion_kPa=0.0, path="extension")
     tm = math.tan(math.radians(45 - 16.5 / 2))
     np.testing.assert_allclose(ext, vac * (1 - tm * tm), rtol=1e-14)
+
+
+def test_node_study_error_falls_with_nodes():
+    from vppdic.bench.vppb import vppb_node_study
+
+    study, t_closed = vppb_node_study(n_points=20, repeats=1, nodes=(8, 16, 32))
+    errs = [s.error for s in study.settings]
+    assert t_closed > 0 and errs[0] > errs[1] > errs[2] > 0
+    assert all(abs(s.extra["error_vs_10x"] / s.error - 1) < 0.1 for s in study.settings)

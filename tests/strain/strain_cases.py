@@ -24,11 +24,13 @@ def displacement_dataset(u, v, x, y, *, subset_px=25, frames=False, **attrs):
 
 
 def beam_sequence(*, kappa, y_na, eyy, p=0.05, height_mm=40.0, half_span_mm=30.0,
-                  margin_mm=1.0, step=8.0, noise_px=0.0, seed=0):
+                  margin_mm=1.0, step=8.0, noise_px=0.0, seed=0, zone_mm=None, zone_length_mm=4.0):
     """Exact pure bending about a moving neutral axis plus uniform transverse strain.
 
     Specimen frame: U = -kappa (Y - Y_na) X, V = kappa X^2 / 2 + c Y, so that
-    exx = -kappa (Y - Y_na), eyy = c, exy = 0 and the thinning h0 - h = -c h.
+    exx = -kappa (Y - Y_na), eyy = c, exy = 0 and the thinning h0 - h = -c h. ``zone_mm``
+    (per frame) adds a bottom-edge thinning zone V -= t (1 - exp(-(Y + h/2)/l)) / (1 - exp(-h/l)),
+    which removes exactly t of height (thinning -c h + t).
     Returns (dataset on (frame, y, x) in px, origin_x_px, origin_y_px).
     """
     ox, oy = 700.0, 500.0
@@ -43,6 +45,10 @@ def beam_sequence(*, kappa, y_na, eyy, p=0.05, height_mm=40.0, half_span_mm=30.0
     c = np.asarray(eyy, float)[:, None, None]
     U = -k * (Y - yn) * X
     V = 0.5 * k * X**2 + c * Y
+    if zone_mm is not None:
+        t = np.asarray(zone_mm, float)[:, None, None]
+        L, h = zone_length_mm, height_mm
+        V = V - t * (-np.expm1(-(Y + h / 2) / L)) / (-np.expm1(-h / L))
     u, v = U / p, -V / p
     if noise_px:
         rng = np.random.default_rng(seed)

@@ -76,12 +76,18 @@ def test_thinning_integral_uniform_is_c_h():
 
 
 def test_thinning_integral_linear_profile_exact():
-    # trapezoid is exact for a linear eyy; constant extension adds the analytic end strips
-    y = np.linspace(-15, 15, 31)
+    # trapezoid + linear end strips are exact for a linear eyy: integral = 1e-3 h (odd part 0)
+    y = np.linspace(-14, 16, 31)
     eyy = (1e-3 + 5e-5 * y)[None, :]
-    inner = 1e-3 * 30
-    ends = 1e-3 * 10 + 5e-5 * (15 * 5 - 15 * 5)
-    np.testing.assert_allclose(pr.thinning_from_integral(y, eyy, H), -(inner + ends), rtol=1e-12)
+    np.testing.assert_allclose(pr.thinning_from_integral(y, eyy, H), -1e-3 * H, rtol=1e-12)
+
+
+def test_thinning_edges_quadratic_v_exact():
+    # V quadratic in Y (eyy linear): the degree-2 edge extrapolation is exact
+    y = np.linspace(-19, 19, 39)
+    V = (2e-4 * y**2 - 1.1e-3 * y + 0.3)[None, :, None] * np.ones((1, 1, 4))
+    thin, _, _ = pr.thinning_from_edges(V, y, H)
+    np.testing.assert_allclose(thin, -(-1.1e-3 * H), rtol=1e-12)
 
 
 def test_thinning_edges_uniform_and_with_deflection():
@@ -90,11 +96,10 @@ def test_thinning_edges_uniform_and_with_deflection():
     c = -1.5e-3
     V = c * y[:, None] - 0.3 * x[None, :] ** 2 * 1e-3 - 2.0  # uniform eyy + deflection shape
     V = V[None]
-    eyy = np.full((1, y.size), c)
-    thin, yt, yb = pr.thinning_from_edges(V, y, eyy, H)
+    thin, yt, yb = pr.thinning_from_edges(V, y, H)
     assert yt[0] == 15 and yb[0] == -15
     np.testing.assert_allclose(thin, -c * H, rtol=1e-12)
     V[0, 0, :] = np.nan  # lose the top row: next row becomes the edge row
-    thin2, yt2, _ = pr.thinning_from_edges(V, y, eyy, H)
+    thin2, yt2, _ = pr.thinning_from_edges(V, y, H)
     assert yt2[0] == 14
     np.testing.assert_allclose(thin2, -c * H, rtol=1e-12)

@@ -85,3 +85,20 @@ def test_figures_written(stage_files):
     for name in ("beam-test_strain_maps.png", "beam-test_profiles.png"):
         f = tmp / "figures" / name
         assert f.exists() and f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_thinning_with_bottom_edge_zone(tmp_path):
+    """A 4 mm bottom-edge thinning zone (steeper than any strain window resolves): both
+    estimators within 5e-3 mm of the exact height loss (issue target 0.01 mm)."""
+    zone = np.array([0.0, 0.2, 0.8])
+    dic, ox, oy = beam_sequence(kappa=KAPPA[:3], y_na=YNA[:3], eyy=EYY[:3], p=P,
+                                zone_mm=zone, margin_mm=0.6)
+    from vppdic.stages.strain import compute_profiles
+    s = __import__("vppdic.strain", fromlist=["strain_field"]).strain_field(dic)
+    out = compute_profiles(s, dic, height_mm=H, pixel_size_mm=P, origin_x_px=ox,
+                           origin_y_px=oy, config=StrainConfig())
+    truth = -EYY[:3] * H + zone
+    np.testing.assert_allclose(out.thinning_edges_mm.values, truth, atol=5e-3)
+    np.testing.assert_allclose(out.thinning_integral_mm.values, truth, atol=5e-3)
+    np.testing.assert_allclose(out.thinning_difference_mm.values,
+                               out.thinning_edges_mm.values - out.thinning_integral_mm.values)

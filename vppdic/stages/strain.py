@@ -102,8 +102,8 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
                                             min_slope_per_mm=config.min_slope_per_mm)
     top, bottom = pr.fibre_strains(fit, height_mm)
     cols = np.abs(dsp.x.values) <= 0.5 * band + 1e-9
-    thin_e, y_top, y_bot = pr.thinning_from_edges(dsp.v.values[..., cols], Y, eyy_m, height_mm)
-    thin_i = pr.thinning_from_integral(Y, eyy_m, height_mm)
+    thin_e, y_top, y_bot = pr.thinning_from_edges(dsp.v.values[..., cols], Y, height_mm)
+    thin_i = pr.thinning_from_integral(y_eff, eyy_m, height_mm)
     frames = sp.frame.values
 
     def fvar(a, u, name):
@@ -132,8 +132,8 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
                                "axial strain at Y = -h/2 (fit extrapolated)"),
          "profile_rows": xr.DataArray(fit["rows"].astype(np.int32), dims=("frame",), attrs={
              "units": units.DIMENSIONLESS, "long_name": "profile rows used by the linear fit"}),
-         "thinning_edges_mm": fvar(thin_e, units.MILLIMETRE, "thinning h0 - h from the edge-row "
-                                   "V difference (+ edge strips), positive = thinner"),
+         "thinning_edges_mm": fvar(thin_e, units.MILLIMETRE, "thinning h0 - h from the V of the "
+                                   "outermost rows extrapolated to +-h/2, positive = thinner"),
          "thinning_integral_mm": fvar(thin_i, units.MILLIMETRE, "thinning h0 - h = -integral of "
                                       "eyy over the height, positive = thinner"),
          "thinning_difference_mm": fvar(thin_e - thin_i, units.MILLIMETRE,
@@ -164,8 +164,9 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
         "origin_y_px": float(origin_y_px), "flat_sigma": float(config.flat_sigma),
         "min_slope_per_mm": float(config.min_slope_per_mm),
         "edges": "beam edges at Y = +-height_mm/2 about specimen_origin_px (mid-height); "
-                 "fibre strains extrapolate the fit, thinning adds edge strips with the edge "
-                 "rows' eyy",
+                 "fibre strains extrapolate the linear exx fit; thinning_edges extrapolates the "
+                 "outermost rows' V (quadratic over 5 rows), thinning_integral extends eyy "
+                 "linearly (3 rows) to the edges",
     })
     return out
 

@@ -126,67 +126,75 @@ def fibre_strains(fit: dict, height_mm: float):
     return top, bottom
 
 
-def _edge_rows(valid_rows: np.ndarray, y_mm: np.ndarray):
-    """Indices of the highest-Y and lowest-Y valid rows per frame (-1 when none)."""
-    yy = np.broadcast_to(y_mm, valid_rows.shape)
-    top = np.where(valid_rows.any(axis=1), np.argmax(np.where(valid_rows, yy, -np.inf), axis=1), -1)
-    bot = np.where(valid_rows.any(axis=1), np.argmin(np.where(valid_rows, yy, np.inf), axis=1), -1)
-    return top, bot
+def _poly_at(y: np.ndarray, f: np.ndarray, at: float, degree: int) -> float:
+    """Least-squares polynomial of ``degree`` through (y, f) evaluated at ``at`` (local
+    coordinates about ``at`` for conditioning)."""
+    deg = min(degree, y.size - 1)
+    return float(np.polynomial.polynomial.polyfit(y - at, f, deg)[0])
 
 
-def thinning_from_edges(v_mm: np.ndarray, y_mm: np.ndarray, eyy_profile: np.ndarray,
-                        height_mm: float):
+def thinning_from_edges(v_mm: np.ndarray, y_mm: np.ndarray, height_mm: float, *,
+                        edge_rows: int = 5, degree: int = 2):
     """Thinning h0 - h [mm] (positive = thinner) from the vertical displacement of the edges.
 
-    ``v_mm``: band displacement V (up) ``(frames, ny, nband)``. Per frame the highest and
-    lowest rows holding valid points are the edge rows; their V difference is taken column by
-    column (same X) and averaged, cancelling the deflection. The strip between each edge row
-    and the beam edge (+-h/2, manifest height) is added with the band-mean eyy of that row:
-    ``dh = (V_top - V_bot) + eyy_top (h/2 - Y_top) + eyy_bot (Y_bot + h/2)``.
-    Returns ``(thinning_mm, y_top_mm, y_bottom_mm)``.
+    ``v_mm``: band displacement V (up) ``(frames, ny, nband)`` at the DIC points (subset
+    centres, not strain windows). Per frame, the ``edge_rows`` outermost rows holding valid
+    points at each edge are taken on the columns valid in all of them (the same columns at
+    both edges, so the deflection of the beam cancels); the column-mean V of those rows is
+    fitted by a polynomial of ``degree`` in Y and extrapolated to the beam edge (+-h/2 from the
+    manifest height about the mid-height origin): ``dh = V_top(h/2) - V_bot(-h/2)``. The strip
+    extrapolated is only the gap between the outermost subset centres and the edge (about half
+    a subset plus the ROI margin). Returns ``(thinning_mm, y_top_mm, y_bottom_mm)`` with the
+    heights of the outermost rows used.
     """
     v = np.asarray(v_mm, float)
     y = np.asarray(y_mm, float)
-    valid_rows = np.isfinite(v).any(axis=-1) & np.isfinite(eyy_profile)
-    top, bot = _edge_rows(valid_rows, y)
+    order = np.argsort(y)
+    y, v = y[order], v[:, order]
+    half = 0.5 * height_mm
     nf = v.shape[0]
-    out = np.full(nf, np.nan)
-    yt = np.full(nf, np.nan)
-    yb = np.full(nf, np.nan)
+    out, yt, yb = np.full(nf, np.nan), np.full(nf, np.nan), np.full(nf, np.nan)
     for f in range(nf):
-        if top[f] < 0 or top[f] == bot[f]:
+        rows = np.flatnonzero(np.isfinite(v[f]).any(axis=-1))
+        if rows.size < 2:
             continue
-        diff = v[f, top[f]] - v[f, bot[f]]
-        if not np.isfinite(diff).any():
+        m = max(1, min(edge_rows, rows.size // 2))
+        bot, top = rows[:m], rows[-m:]
+        cols = np.isfinite(v[f][np.concatenate([bot, top])]).all(axis=0)
+        if not cols.any():
             continue
-        dv = float(np.nanmean(diff))
-        yt[f], yb[f] = y[top[f]], y[bot[f]]
-        dh = (dv + eyy_profile[f, top[f]] * (0.5 * height_mm - yt[f])
-              + eyy_profile[f, bot[f]] * (yb[f] + 0.5 * height_mm))
-        out[f] = -dh
+        vb = v[f][bot][:, cols].mean(axis=1)
+        vt = v[f][top][:, cols].mean(axis=1)
+        dh = _poly_at(y[top], vt, half, degree) - _poly_at(y[bot], vb, -half, degree)
+        out[f], yt[f], yb[f] = -dh, y[top[-1]], y[bot[0]]
     return out, yt, yb
 
 
-def thinning_from_integral(y_mm: np.ndarray, eyy_profile: np.ndarray, height_mm: float):
+def thinning_from_integral(y_mm: np.ndarray, eyy_profile: np.ndarray, height_mm: float, *,
+                           edge_rows: int = 3):
     """Thinning h0 - h [mm] = -integral of eyy over the height (trapezoid rule).
 
-    Valid rows (finite band mean) are integrated by the trapezoid rule in increasing Y; the
-    strips from the outermost valid rows to the edges +-h/2 take those rows' values (constant
-    extension), so a uniform ``eyy = c`` gives exactly ``-c h``. ``(frames, ny)`` -> ``(frames,)``.
+    ``y_mm``: row heights ``(ny,)`` or per frame ``(frames, ny)`` (use the window-centroid
+    heights: an edge row's strain belongs to its window centroid). Valid rows (finite band
+    mean) are integrated by the trapezoid rule in increasing Y; the strips from the outermost
+    valid rows to the edges +-h/2 take a straight line fitted to the ``edge_rows`` outermost
+    rows at each end, so a uniform ``eyy = c`` gives exactly ``-c h`` and a linear one its
+    exact integral. ``(frames, ny)`` -> ``(frames,)``.
     """
-    y = np.asarray(y_mm, float)
     e = np.atleast_2d(np.asarray(eyy_profile, float))
-    order = np.argsort(y)
-    y, e = y[order], e[:, order]
+    y = np.broadcast_to(np.asarray(y_mm, float), e.shape)
     out = np.full(e.shape[0], np.nan)
     half = 0.5 * height_mm
     for f in range(e.shape[0]):
-        ok = np.isfinite(e[f])
+        ok = np.isfinite(e[f]) & np.isfinite(y[f])
         if ok.sum() < 1:
             continue
-        yy = np.clip(y[ok], -half, half)
-        ee = e[f, ok]
+        order = np.argsort(y[f][ok])
+        yy, ee = np.clip(y[f][ok][order], -half, half), e[f][ok][order]
+        m = min(edge_rows, yy.size)
+        e_lo = _poly_at(yy[:m], ee[:m], -half, 1)
+        e_hi = _poly_at(yy[-m:], ee[-m:], half, 1)
         yy = np.concatenate(([-half], yy, [half]))
-        ee = np.concatenate(([ee[0]], ee, [ee[-1]]))
+        ee = np.concatenate(([e_lo], ee, [e_hi]))
         out[f] = -np.trapezoid(ee, yy)
     return out

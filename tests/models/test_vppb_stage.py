@@ -71,3 +71,8 @@ def test_models_stage_rejects_incomplete_ingest(tmp_path):
     ds.to_netcdf(tmp_path / "bad.nc", engine="h5netcdf")
     with pytest.raises(ValueError, match="vacuum_kPa"):
         run_models(tmp_path / "bad.nc", tmp_path / "o.nc", config=ModelsConfig(), cards_dir=CARDS)
+
+
+def test_models_stage_missing_ingest_names_the_fix(tmp_path):
+    with pytest.raises(ValueError, match="ingest"):
+        run_models(tmp_path / "none.nc", tmp_path / "o.nc", config=ModelsConfig(), cards_dir=CARDS)

@@ -130,6 +130,9 @@ def model_curves(t: dict, config: ModelsConfig, cards_dir="models") -> xr.Datase
 
 def run_models(ingest_nc, out_nc, *, config: ModelsConfig, cards_dir="models") -> Path:
     """Write ``out_nc`` with the VPPB and JC-p curves of the test in ``ingest_nc``."""
+    if not Path(ingest_nc).is_file():
+        raise ValueError(f"ingest file {ingest_nc} not found; run the ingest stage first "
+                         f"(snakemake results/ingest/<test>.nc)")
     with xr.open_dataset(ingest_nc, engine="h5netcdf") as ingest:
         t = _test_inputs(ingest, ingest_nc)
     ds = model_curves(t, config, cards_dir)

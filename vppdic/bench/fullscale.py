@@ -206,6 +206,16 @@ def linear_fit(frames: list[int], seconds: list[float]) -> tuple[float, float]:
     return float(a), float(b)
 
 
+def time_at_campaign_frames(ok: list[Result]) -> float:
+    """Stage time of a CAMPAIGN_FRAMES test: measured if run, else scaled from the largest run
+    (t x 540 / N, which keeps any fixed cost, so it errs on the slow side)."""
+    exact = [r.seconds for r in ok if r.frames == CAMPAIGN_FRAMES]
+    if exact:
+        return float(np.median(exact))
+    big = max(ok, key=lambda r: r.frames)
+    return big.seconds * CAMPAIGN_FRAMES / big.frames
+
+
 def projection(per_test_s: float, dic_s: float, stages_per_test: int) -> dict[str, float]:
     """Campaign wall time [h] on this machine and on cluster nodes like it."""
     overhead = stages_per_test * JOB_START_S
@@ -284,13 +294,14 @@ def summarise(results: list[Result], frames: list[int]) -> dict[str, Any]:
             lines.append(f"  {stage.name:<10} MISSING ({why})")
             continue
         a, b = linear_fit([r.frames for r in ok], [r.seconds for r in ok])
-        t_full = a + b * CAMPAIGN_FRAMES if stage.per_frame else float(np.mean([r.seconds for r in ok]))
+        t_full = time_at_campaign_frames(ok) if stage.per_frame else float(
+            np.mean([r.seconds for r in ok]))
         per_s = [r.seconds / r.frames for r in ok]
         fits[stage.name] = {"a_s": a, "b_s_per_frame": b, "t_540_s": t_full,
                             "s_per_frame": per_s, "peak_rss_mb": max(r.peak_rss_mb for r in ok)}
         spread = (max(per_s) / min(per_s)) if min(per_s) > 0 else math.nan
-        lines.append(f"  {stage.name:<10} t = {a:6.2f} s + {b:7.4f} s/frame x N -> "
-                     f"{t_full:7.1f} s at {CAMPAIGN_FRAMES}; s/frame max/min over N = "
+        lines.append(f"  {stage.name:<10} fit t = {a:6.2f} s + {b:7.4f} s/frame x N; "
+                     f"{t_full:7.1f} s at {CAMPAIGN_FRAMES} frames; s/frame max/min over N = "
                      f"{spread:4.2f}; peak {fits[stage.name]['peak_rss_mb']:.0f} MB")
         per_test += t_full
         n_ok += 1

@@ -235,9 +235,19 @@ class StiffnessConfig(Section):
     SECTION: ClassVar[str] = "stiffness"
     measured_at: DeflectionPoint = DeflectionPoint.LOAD_POINT
     window_mm: float = 3.0  #: sliding-window width for the initial slope [mm]
+    plastic_fraction: float = 1 / 3  #: EI_p window: last fraction of the loading branch [1]
+    max_plastic_ratio: float = 0.8  #: EI_p NaN + NOT_REACHED if k_p >= this x k_i [1]
+    mk_window_fraction: float = 0.08  #: EI_i window of M-kappa as fraction of kappa range [1]
+    mk_min_frames: int = 6  #: fewer usable DIC frames -> M-kappa EI NaN + TOO_FEW_POINTS
 
     def check(self) -> None:
         self._require(self.window_mm > 0, "window_mm", "use a positive window width in mm")
+        self._require(0 < self.plastic_fraction < 1, "plastic_fraction", "use a fraction in (0, 1)")
+        self._require(0 < self.max_plastic_ratio <= 1, "max_plastic_ratio",
+                      "use a ratio in (0, 1] (default 0.8)")
+        self._require(0 < self.mk_window_fraction < 0.5, "mk_window_fraction",
+                      "use a fraction in (0, 0.5)")
+        self._require(self.mk_min_frames >= 4, "mk_min_frames", "use at least 4 frames")
 
 
 @dataclasses.dataclass(frozen=True)

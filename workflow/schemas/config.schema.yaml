@@ -140,6 +140,25 @@ properties:
       window_mm:
         type: number
         description: Sliding-window width for the initial stiffness EI_i [mm].
+      plastic_fraction:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: EI_p is the tangent at the centre of this last fraction of the loading branch [1].
+      max_plastic_ratio:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        description: EI_p is NaN with NOT_REACHED when its slope is at least this fraction of the initial slope [1].
+      mk_window_fraction:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 0.5
+        description: Moment-curvature EI_i window as a fraction of the curvature range [1].
+      mk_min_frames:
+        type: integer
+        minimum: 4
+        description: Fewer usable DIC frames give NaN with TOO_FEW_POINTS for the moment-curvature EI [frames].
   models:
     type: object
     description: VPPB and JC-p model options.

@@ -1,0 +1,29 @@
+"""``vppdic stiffness INGEST_NC PROFILES_NC OUT_NC``: EI_i, EI_p of one test (stiffness stage)."""
+from __future__ import annotations
+
+import yaml
+
+from vppdic.config import StiffnessConfig
+
+
+def _run(args) -> int:
+    from vppdic.stages.stiffness import run_stiffness
+
+    section = {}
+    if args.config:
+        with open(args.config, encoding="utf-8") as fh:
+            section = (yaml.safe_load(fh) or {}).get("stiffness", {})
+    run_stiffness(args.ingest_nc, args.profiles_nc or None, args.out_nc,
+                  config=StiffnessConfig.from_mapping(section))
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("stiffness", help="EI_i and EI_p (Table II) of one test from its load log "
+                                         "and DIC moment-curvature")
+    p.add_argument("ingest_nc", help="results/ingest/<test>.nc")
+    p.add_argument("profiles_nc", help="results/profiles/<test>.nc ('' = none: M-kappa EI NaN)")
+    p.add_argument("out_nc", help="output, e.g. results/stiffness/<test>.nc")
+    p.add_argument("--config", default="workflow/config/config.yaml",
+                   help="workflow config whose 'stiffness' section is used ('' = defaults)")
+    p.set_defaults(func=_run)

@@ -205,10 +205,10 @@ def declared_files(test_dir: str | Path) -> list[str]:
 def ingest_inputs_for(tests: Mapping[str, Any], wildcards: Any) -> list[str]:
     """Snakemake input function body of the ingest rule (bind ``tests`` with functools.partial).
 
-    Synthetic tests depend on their synth outputs (manifest.yaml, load.csv, pressure.csv),
-    lab tests on :func:`declared_files` of their raw folder.
+    Synthetic tests depend on their synth outputs (manifest.yaml, load.csv, pressure.csv and
+    the images/ directory), lab tests on :func:`declared_files` of their raw folder.
     """
     src = tests[wildcards.test]
     if src.synthetic:
-        return [f"{src.folder}/manifest.yaml", f"{src.folder}/load.csv", f"{src.folder}/pressure.csv"]
+        return [f"{src.folder}/{name}" for name in ("manifest.yaml", "load.csv", "pressure.csv", "images")]
     return declared_files(src.folder)

@@ -75,3 +75,19 @@ def ingest_dataset(n_frames, *, p, ox, oy, height_mm=40.0, manifest=None, test_f
                      "load_span_mm": 240.0, "pixel_size_mm": p, "origin_x_px": ox,
                      "origin_y_px": oy})
     return ds
+
+
+def bending_state_px(x_px, y_px, kappa, y_na, eyy, zone_mm, rigid_v_mm, *, p, ox, oy,
+                     height_mm, zone_length_mm=4.0):
+    """Image-pixel displacement and gradient of the :func:`beam_sequence` field at points
+    (for rendering): returns u, v [px] and ux, uy, vx, vy [1] (image frame)."""
+    X, Y = (np.asarray(x_px, float) - ox) * p, -(np.asarray(y_px, float) - oy) * p
+    h, L = height_mm, zone_length_mm
+    den = -np.expm1(-h / L)
+    U = -kappa * (Y - y_na) * X
+    V = 0.5 * kappa * X**2 + eyy * Y - zone_mm * (-np.expm1(-(Y + h / 2) / L)) / den - rigid_v_mm
+    dUdX, dUdY = -kappa * (Y - y_na), -kappa * X
+    dVdX = kappa * X
+    dVdY = eyy - zone_mm * np.exp(-(Y + h / 2) / L) / (L * den)
+    # image frame: u = U/p, v = -V/p, x = ox + X/p, y = oy - Y/p
+    return U / p, -V / p, dUdX, -dUdY, -dVdX, dVdY

@@ -115,6 +115,8 @@ def _constraints(mesh: Mesh, x_load, x_support, height, roller, patch_mm):
     nz = free.size
     if roller == "hinged":
         for pn, xc in ((load_nodes, x_load), (sup_nodes, x_support)):
+            if pn.size < 2:  # a one-node patch is the point roller: nothing to rotate
+                continue
             rows += list(2 * pn + 1)
             cols += [nz] * pn.size
             vals += list(nodes[pn, 0] - xc)

@@ -1,0 +1,84 @@
+"""JC-p 2D plane-stress FE (solver B): elastic branch, fibre agreement, rollers, mesh.
+
+Coarse meshes and few steps only (CI budget); the fine studies are in
+``python -m vppdic.bench jcp``.
+"""
+import numpy as np
+import pytest
+
+from vppdic.mechanics import fourpoint
+from vppdic.models import fe, fibre, jcp
+
+GEOM = dict(width_mm=120.0, height_mm=40.0, support_span_mm=480.0, load_span_mm=240.0)
+E91 = 68e5 / 6.4e5
+I = 120 * 40**3 / 12
+
+
+@pytest.fixture(scope="module")
+def law():
+    return jcp.UniaxialLaw.at(91, E91)
+
+
+def test_mesh_has_nodes_on_load_and_support_lines_and_no_slivers():
+    for h in (6.0, 4.0, 3.0, 2.0, 1.5):
+        m = fe.Mesh(half_length=290, height=40, x_load=120, x_support=240, h=h)
+        assert np.any(np.isclose(m.x, 120)) and np.any(np.isclose(m.x, 240))
+        dx, dy = np.diff(m.x), np.diff(m.y)
+        assert dx.max() <= h + 1e-9 and dy.max() <= h + 1e-9
+        assert dx.min() >= 0.5 * h and dy.min() >= 0.5 * h
+
+
+def test_elastic_branch_vs_euler_bernoulli_and_timoshenko(law):
+    # elastic FE at 3 mm: Euler-Bernoulli ignores shear; Timoshenko (k = 5/6, nu = 0.3)
+    # adds 6 E I / (k G A a (3L - 4a)) = 2.17 % load-point flexibility
+    d = 0.5
+    r = fe.solve([d], law, mesh_mm=3.0, elastic_only=True, n_steps=1, **GEOM)
+    P_eb = d / float(fourpoint.elastic_load_point_deflection(1.0, E91 * I, 480, 120))
+    nu, a, L = 0.3, 120.0, 480.0
+    G, A = E91 / (2 * (1 + nu)), 120 * 40.0
+    shear = 6 * E91 * I / (5 / 6 * G * A * a * (3 * L - 4 * a))
+    assert shear == pytest.approx(0.0217, abs=2e-4)
+    P_timo = P_eb / (1 + shear)
+    assert r["load_N"][0] < P_eb
+    assert r["load_N"][0] == pytest.approx(P_timo, rel=5e-3)
+
+
+def test_fe_agrees_with_fibre_within_2_percent(law):
+    d = [10.0, 30.0, 60.0, 90.0]
+    r = fe.solve(d, law, mesh_mm=6.0, n_steps=10, **GEOM)
+    P_f = fibre.load_displacement(d, law, **GEOM)
+    np.testing.assert_allclose(r["load_N"], P_f, rtol=0.02)
+    assert r["worst_residual_N"] < 1e-6 * max(P_f)  # Newton residual stored and bounded
+
+
+def test_roller_model_sensitivity_is_bounded(law):
+    kw = dict(mesh_mm=6.0, n_steps=3, patch_mm=13.0, **GEOM)  # 3-node patches
+    node = fe.solve([10.0], law, roller="node", **kw)["load_N"][0]
+    hinged = fe.solve([10.0], law, roller="hinged", **kw)["load_N"][0]
+    patch = fe.solve([10.0], law, roller="patch", **kw)["load_N"][0]
+    # a rotating roller spreads the load without a moment: within 1 % of the point roller
+    assert hinged == pytest.approx(node, rel=0.01)
+    # a rigid non-rotating patch adds a spurious rotational restraint (stiffer, DESIGN 7)
+    assert patch > 1.1 * node
+
+
+def test_mesh_refinement_changes_load_little(law):
+    p6 = fe.solve([30.0], law, mesh_mm=6.0, n_steps=4, **GEOM)["load_N"][0]
+    p4 = fe.solve([30.0], law, mesh_mm=4.0, n_steps=4, **GEOM)["load_N"][0]
+    assert p4 < p6 and p4 == pytest.approx(p6, rel=0.02)
+
+
+def test_midspan_distribution_neutral_axis_up(law):
+    r = fe.solve([10.0, 40.0], law, mesh_mm=6.0, n_steps=4, midspan=True, **GEOM)
+    m = r["midspan"]
+    assert m["stress_MPa"].shape == (2, m["y_mm"].size)
+    assert 0 < m["neutral_axis_mm"][0] < m["neutral_axis_mm"][1] < 20
+    assert np.all(-m["stress_MPa"].min(axis=1) > m["stress_MPa"].max(axis=1))
+
+
+def test_public_api_fe_solver(law):
+    P = jcp.load_displacement([0.0, 5.0], E_MPa=E91, vacuum_kPa=91, solver="fe", mesh_mm=8.0,
+                              **GEOM)
+    assert P[0] == 0 and 5 < P[1] < 20
+    with pytest.raises(ValueError, match="roller"):
+        fe.solve([1.0], law, roller="cylinder", **GEOM)

@@ -1,0 +1,236 @@
+"""The virtual VPP beam: its own moment-curvature law and its side-face displacement field.
+
+Section law (smooth bilinear through a hyperbola, :class:`SectionLaw`; deliberately neither
+the VPPB model nor JC-p): kappa'(0) = 1/EI_i (initial rigidity), kappa' -> 1/EI_pp for
+M >> M0 (large-curvature tangent EI_pp), smooth and monotone in between. J(M) = int_0^M kappa m dm is closed form, so
+four-point-bending deflections (``vppdic.mechanics.fourpoint.deflections_from_section_law``)
+are exact. Calibration (:func:`calibrate_section_law`) matches the *load-displacement* curve
+to Table II as the lab measures it (elastic four-point formula EI = k a^2 (3L - 4a) / 12):
+equivalent initial EI = EI_i exactly, least-squares slope over the crosshead window
+[fit_from_mm, fit_to_mm] (default 45-90 mm) = EI_p. M0 is the moment at which the elastic line
+reaches ``transition_crosshead_mm``.
+
+Side-face field in the constant-moment region (specimen frame, mm, y up from mid-height):
+plane sections, u = -kappa x (y - y_na), v = -v_rigid + kappa x^2 / 2 + w(y) with
+w(y) = int_0^y eyy, eyy = nu kappa (y - y_na) - t g(y), g an exponential decay from the bottom
+edge with unit integral over the height (thinning zone, Fig. 7). Hence exx = -kappa (y - y_na)
+exactly (linear, zero at y_na), exy = 0, and the height loss -int eyy dy = t + nu kappa h y_na.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize
+
+from vppdic.mechanics import fourpoint
+
+
+@dataclass(frozen=True)
+class SectionLaw:
+    """Smooth-bilinear (hyperbola) law kappa(M) of the virtual beam [1/mm]; M N mm, EI N mm^2.
+
+    kappa'(M) = 1/EI_i + c' (h(M) - h(0)),  h(M) = (1 + (M - M0)/R(M)) / 2,
+    R(M) = sqrt((M - M0)^2 + delta^2),  c' = (1/EI_pp - 1/EI_i) / (1 - h(0)),
+    so kappa'(0) = 1/EI_i exactly, kappa' -> 1/EI_pp for M >> M0, knee at M0 of width
+    delta = sharpness * M0. Integrals kappa(M) and J(M) are closed form.
+    """
+
+    EI_i_Nmm2: float
+    EI_pp_Nmm2: float
+    M0_Nmm: float
+    sharpness: float = 0.5
+
+    @property
+    def delta(self) -> float:
+        return self.sharpness * self.M0_Nmm
+
+    def _R(self, M):
+        return np.hypot(M - self.M0_Nmm, self.delta)
+
+    @property
+    def h0(self) -> float:
+        return 0.5 * (1.0 - self.M0_Nmm / float(self._R(0.0)))
+
+    @property
+    def cp(self) -> float:
+        return (1.0 / self.EI_pp_Nmm2 - 1.0 / self.EI_i_Nmm2) / (1.0 - self.h0)
+
+    @property
+    def h1(self) -> float:
+        """h'(0) = delta^2 / (2 R(0)^3)."""
+        return self.delta**2 / (2.0 * float(self._R(0.0)) ** 3)
+
+    def curvature(self, M):
+        M = np.asarray(M, float)
+        R0 = float(self._R(0.0))
+        return M / self.EI_i_Nmm2 + self.cp * (0.5 * (M + self._R(M)) - 0.5 * R0 - self.h0 * M)
+
+    def tangent_compliance(self, M):
+        """d kappa / d M [1/(N mm^2)]."""
+        M = np.asarray(M, float)
+        h = 0.5 * (1.0 + (M - self.M0_Nmm) / self._R(M))
+        return 1.0 / self.EI_i_Nmm2 + self.cp * (h - self.h0)
+
+    def _G(self, t):
+        r = np.hypot(t, self.delta)
+        return r**3 / 3.0 + self.M0_Nmm * 0.5 * (t * r + self.delta**2 * np.arcsinh(t / self.delta))
+
+    def first_moment_integral(self, M):
+        """J(M) = int_0^M kappa(m) m dm (closed form; series below 1e-3 M0)."""
+        M = np.asarray(M, float)
+        R0 = float(self._R(0.0))
+        K = self._G(M - self.M0_Nmm) - self._G(-self.M0_Nmm)
+        exact = M**3 / (3 * self.EI_i_Nmm2) + self.cp * (
+            M**3 / 6 + 0.5 * K - 0.25 * R0 * M**2 - self.h0 * M**3 / 3)
+        series = M**3 / (3 * self.EI_i_Nmm2) + self.cp * self.h1 * M**4 / 8
+        return np.where(M < 1e-3 * self.M0_Nmm, series, exact)
+
+
+@dataclass(frozen=True)
+class FourPoint:
+    """Geometry of the test: support span L, shear span a (mm)."""
+
+    support_span_mm: float = 480.0
+    a_mm: float = 120.0
+
+    @property
+    def ei_factor(self) -> float:
+        """EI = k * ei_factor with k = dP/d(crosshead) (elastic four-point formula)."""
+        return self.a_mm**2 * (3 * self.support_span_mm - 4 * self.a_mm) / 12.0
+
+    def deflections(self, law: SectionLaw, M):
+        """Exact (load point, midspan) deflection [mm] for constant-region moments M (vectorised)."""
+        M = np.atleast_1d(np.asarray(M, float))
+        J = law.first_moment_integral(np.maximum(M, 1e-300))
+        k = law.curvature(M)
+        half = 0.5 * self.support_span_mm - self.a_mm
+        with np.errstate(invalid="ignore", divide="ignore"):
+            da = np.where(M > 0, (self.a_mm / M) ** 2 * J + k * self.a_mm * half, 0.0)
+        dm = da + 0.5 * k * half**2
+        return da, dm
+
+    def crosshead_compliance(self, law: SectionLaw, M):
+        """d(delta_a)/dM [mm / (N mm)] exactly."""
+        M = np.asarray(M, float)
+        J = law.first_moment_integral(M)
+        k = law.curvature(M)
+        half = 0.5 * self.support_span_mm - self.a_mm
+        small = M < 1e-3 * law.M0_Nmm
+        Ms = np.where(small, 1.0, M)
+        bending = np.where(small, 1.0 / (3 * law.EI_i_Nmm2) + law.cp * law.h1 * M / 4,
+                           k / Ms - 2 * J / Ms**3)
+        return self.a_mm**2 * bending + law.tangent_compliance(M) * self.a_mm * half
+
+    def equivalent_tangent_EI(self, law: SectionLaw, M):
+        """Lab-style EI = (dP/d delta_a) a^2 (3L-4a)/12 along the curve [N mm^2]."""
+        dP_dM = 2.0 / self.a_mm
+        return self.ei_factor * dP_dM / self.crosshead_compliance(law, M)
+
+    def moment_at_crosshead(self, law: SectionLaw, delta_mm):
+        """Invert delta_a(M) (vectorised Newton). delta_a is increasing and convex in M and the
+        elastic guess lies above the root, so the iteration decreases monotonically onto it."""
+        d = np.atleast_1d(np.asarray(delta_mm, float))
+        M = np.maximum(d, 0.0) / self.crosshead_compliance(law, np.zeros_like(d))
+        for _ in range(100):
+            da, _ = self.deflections(law, M)
+            step = (da - d) / self.crosshead_compliance(law, M)
+            M = np.maximum(M - step, 0.0)
+            if np.all(np.abs(step) <= 1e-14 * np.maximum(M, 1e-300)):
+                break
+        return np.where(d <= 0, 0.0, M)
+
+    def fitted_EI(self, law: SectionLaw, from_mm: float, to_mm: float, n: int = 201) -> float:
+        """EI from the least-squares slope of P(delta_a) on a uniform grid in [from, to]."""
+        d = np.linspace(from_mm, to_mm, n)
+        P = fourpoint.load_from_moment(self.moment_at_crosshead(law, d), self.a_mm)
+        return float(np.polyfit(d, P, 1)[0] * self.ei_factor)
+
+
+def calibrate_section_law(EI_i_Nmm2: float, EI_p_Nmm2: float, geometry: FourPoint, *,
+                          transition_crosshead_mm: float = 10.0, sharpness: float = 0.5, fit_from_mm: float = 45.0,
+                          fit_to_mm: float = 90.0) -> SectionLaw:
+    """Section law whose load-displacement curve has Table II's EI_i (initial) and EI_p
+    (least-squares slope over the crosshead window). Raises ValueError if EI_p >= EI_i."""
+    if not 0 < EI_p_Nmm2 < EI_i_Nmm2:
+        raise ValueError(f"EI_p_Nmm2 ({EI_p_Nmm2}) must be positive and below EI_i_Nmm2 "
+                         f"({EI_i_Nmm2}); check the scene's section_law")
+    k_i = EI_i_Nmm2 / geometry.ei_factor
+    M0 = 0.5 * k_i * transition_crosshead_mm * geometry.a_mm
+
+    def mismatch(log_ei):
+        law = SectionLaw(EI_i_Nmm2, float(np.exp(log_ei)), M0, sharpness)
+        return np.log(geometry.fitted_EI(law, fit_from_mm, fit_to_mm) / EI_p_Nmm2)
+
+    lo, hi = np.log(EI_p_Nmm2) - 3.0, np.log(EI_i_Nmm2) - 1e-9
+    root = optimize.brentq(mismatch, lo, hi, xtol=1e-13, rtol=1e-13)
+    return SectionLaw(EI_i_Nmm2, float(np.exp(root)), M0, sharpness)
+
+
+@dataclass(frozen=True)
+class BeamKinematics:
+    """Side-face field of one frame (specimen frame, mm). Methods take x_mm, y_mm arrays."""
+
+    height_mm: float
+    curvature_per_mm: float
+    neutral_axis_mm: float
+    poisson: float
+    thinning_zone_mm: float  #: t: height loss from the bottom-edge zone [mm]
+    thinning_length_mm: float  #: decay length of the zone from the bottom edge [mm]
+    rigid_v_mm: float  #: rigid downward translation (positive = down) [mm]
+
+    def _g_integral(self, y):
+        """int_0^y g, g = exp(-(y + h/2)/l) / (l (1 - exp(-h/l))), unit integral over [-h/2, h/2]."""
+        h, l = self.height_mm, self.thinning_length_mm
+        yc = np.clip(y, -h / 2, h / 2)  # outside the face: C1 linear continuation
+        inner = (np.exp(-h / (2 * l)) - np.exp(-(yc + h / 2) / l)) / (-np.expm1(-h / l))
+        return inner + self._g(yc) * (y - yc)
+
+    def _g(self, y):
+        """Thinning-zone density (constant continuation outside the face)."""
+        h, l = self.height_mm, self.thinning_length_mm
+        y = np.clip(y, -h / 2, h / 2)
+        return np.exp(-(y + h / 2) / l) / (l * -np.expm1(-h / l))
+
+    def eyy_mm(self, y):
+        y = np.asarray(y, float)
+        return self.poisson * self.curvature_per_mm * (y - self.neutral_axis_mm) - self.thinning_zone_mm * self._g(y)
+
+    def displacement_mm(self, x, y):
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        k, yna = self.curvature_per_mm, self.neutral_axis_mm
+        u = -k * x * (y - yna)
+        w = self.poisson * k * (0.5 * (y - yna) ** 2 - 0.5 * yna**2) - self.thinning_zone_mm * self._g_integral(y)
+        v = -self.rigid_v_mm + 0.5 * k * x**2 + w
+        return u, v
+
+    def gradient_mm(self, x, y):
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        k, yna = self.curvature_per_mm, self.neutral_axis_mm
+        return -k * (y - yna), -k * x, k * x, self.eyy_mm(y)
+
+    @property
+    def thinning_mm(self) -> float:
+        """Height loss = -int_{-h/2}^{h/2} eyy dy (closed form)."""
+        return self.thinning_zone_mm + self.poisson * self.curvature_per_mm * self.height_mm * self.neutral_axis_mm
+
+    @property
+    def top_strain(self) -> float:
+        return -self.curvature_per_mm * (0.5 * self.height_mm - self.neutral_axis_mm)
+
+    @property
+    def bottom_strain(self) -> float:
+        return -self.curvature_per_mm * (-0.5 * self.height_mm - self.neutral_axis_mm)
+
+
+def neutral_axis_mm(M, M0, vacuum_kPa, height_mm, *, shift_at_23kPa=0.30, shift_at_91kPa=0.20):
+    """y_na(M, p) = s(p) h tanh(M / (2 M0)): up with load; final shift s(p) (fraction of h)
+    decreasing linearly with vacuum between the 23 and 91 kPa values (Sec. II.B, conclusion g)."""
+    s = shift_at_23kPa + (shift_at_91kPa - shift_at_23kPa) * (vacuum_kPa - 23.0) / (91.0 - 23.0)
+    return s * height_mm * np.tanh(np.asarray(M, float) / (2.0 * M0))
+
+
+def thinning_zone_mm(M, M0, height_mm, *, final_fraction=0.02, M_ref_factor=8.0):
+    """t(M) = f h (M / (r M0))^2 / (1 + (M / (r M0))^2): grows with load (Fig. 7)."""
+    s = (np.asarray(M, float) / (M_ref_factor * M0)) ** 2
+    return final_fraction * height_mm * s / (1 + s)

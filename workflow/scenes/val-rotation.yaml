@@ -1,0 +1,6 @@
+# Validation: small rigid rotation about the image centre, no effects.
+name: val-rotation
+seed: 12
+camera: {width_px: 320, height_px: 320, pixel_size_mm: 0.05, bit_depth: 8, frame_rate_Hz: 1.0, n_frames: 6}
+speckle: {mean_radius_px: 2.75, area_fraction: 0.5, supersampling: 4}
+deformation: {kind: rigid, angle_rad: 0.02}

@@ -1,1 +1,8 @@
-"""vppdic.dic."""
+"""vppdic.dic: subset DIC (Table III): IC-GN, ZNSSD, affine shape function, cubic B-spline.
+
+Public API: :func:`correlate` (one image pair) and :func:`correlate_sequence` (a frame stack
+or list of paths); both return ``xarray.Dataset`` objects with units on every variable.
+"""
+from vppdic.dic.engine import Correlator, correlate, set_threads
+
+__all__ = ["Correlator", "correlate", "set_threads"]

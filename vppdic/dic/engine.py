@@ -1,0 +1,241 @@
+"""Subset DIC of one image pair: :func:`correlate` and the reusable :class:`Correlator`.
+
+Pipeline (Table III defaults): normalise intensities, Gaussian presmoothing, prefilter the
+cubic B-spline once per frame, reference gradients of the interpolant, integer-pixel seeds
+(:mod:`vppdic.dic.guess`), IC-GN with ZNSSD per subset (:mod:`vppdic.dic.icgn`) with
+reliability-guided propagation, or warm starts from a given guess. Every point ends with a
+:class:`vppdic.status.Status`; non-OK points carry NaN.
+"""
+from __future__ import annotations
+
+import logging
+
+import numba
+import numpy as np
+import xarray as xr
+
+from vppdic.dic import guess as _guess
+from vppdic.dic import icgn, interp
+from vppdic.dic.grid import make_grid, masked_points
+from vppdic.dic.images import PRESMOOTHING, prepare
+from vppdic.status import Status, flag_attrs
+
+log = logging.getLogger(__name__)
+
+PARAM_META = {
+    "u": ("px", "displacement along columns (image x)"),
+    "ux": ("1", "du/dx of the subset affine warp"),
+    "uy": ("1", "du/dy of the subset affine warp"),
+    "v": ("px", "displacement along rows (image y, down)"),
+    "vx": ("1", "dv/dx of the subset affine warp"),
+    "vy": ("1", "dv/dy of the subset affine warp"),
+}
+SHAPE_FUNCTIONS = ("affine", "zero")
+
+
+def set_threads(threads: int | None) -> int:
+    """Set numba and OpenCV thread counts (Snakemake only sets OMP/BLAS, DESIGN 6b)."""
+    import cv2
+
+    n = numba.config.NUMBA_NUM_THREADS if threads is None else int(threads)
+    if n < 1:
+        raise ValueError(f"threads={threads!r}: use a positive thread count")
+    n = min(n, numba.config.NUMBA_NUM_THREADS)
+    numba.set_num_threads(n)
+    cv2.setNumThreads(n)
+    return n
+
+
+class Correlator:
+    """Reference frame, grid and method settings; correlate any number of current frames.
+
+    The reference is prepared once (presmoothing, spline coefficients, gradients, seeds), so a
+    sequence pays for it once per reference.
+    """
+
+    def __init__(self, reference: np.ndarray, *, subset: int = 25, step: int = 8, roi=None,
+                 mask=None, shape_function: str = "affine", interpolation: str = "bspline3",
+                 presmoothing: str = "gaussian5", max_iterations: int = 50,
+                 convergence_tol: float = 1e-4, min_zncc: float = 0.6,
+                 min_contrast: float = 1e-3, search_px: int | None = None, n_seeds: int = 9,
+                 regions: int | None = None):
+        if int(subset) != subset or subset < 5 or subset % 2 == 0:
+            raise ValueError(f"subset={subset!r}: use an odd subset size >= 5 px (Table III: 25)")
+        if str(shape_function) not in SHAPE_FUNCTIONS:
+            raise ValueError(f"shape_function={shape_function!r}: use one of {SHAPE_FUNCTIONS}")
+        if str(presmoothing) not in PRESMOOTHING:
+            raise ValueError(f"presmoothing={presmoothing!r}: use one of {sorted(PRESMOOTHING)}")
+        if int(max_iterations) < 1:
+            raise ValueError(f"max_iterations={max_iterations!r}: allow at least 1 iteration")
+        if not 0 < float(convergence_tol) < 1:
+            raise ValueError(f"convergence_tol={convergence_tol!r}: use a value in (0, 1) px")
+        self.kind = interp.kind_code(interpolation)
+        self.subset = int(subset)
+        self.h = self.subset // 2
+        self.step = int(step)
+        self.shape_function = str(shape_function)
+        self.interpolation = str(interpolation)
+        self.presmoothing = str(presmoothing)
+        self.max_iterations = int(max_iterations)
+        self.convergence_tol = float(convergence_tol)
+        self.min_zncc = float(min_zncc)
+        self.min_contrast = float(min_contrast)
+        self.search = int(search_px) if search_px is not None else max(3 * self.subset, 64)
+        self.n_seeds = int(n_seeds)
+        self.ref = prepare(reference, kind=self.kind, presmoothing=self.presmoothing,
+                           reference=True, h=self.h, name="reference")
+        self.shape = self.ref.shape
+        self.grid = make_grid(self.shape, self.step, roi)
+        self.xs, self.ys = self.grid.flat()
+        self.nbr = self.grid.neighbours()
+        nreg = max(1, numba.get_num_threads() if regions is None else int(regions))
+        nreg = min(nreg, self.grid.shape[1])
+        self.nreg = nreg
+        self.region = np.ascontiguousarray(
+            (np.arange(self.grid.size) % self.grid.shape[1]) * nreg // self.grid.shape[1],
+            dtype=np.int64)
+        self.masked = masked_points(self.grid, mask, self.shape)
+        rows, cols = self.shape
+        h = self.h
+        self.inside = ((self.xs - h >= 1) & (self.ys - h >= 1) & (self.xs + h < cols - 2)
+                       & (self.ys + h < rows - 2))
+        self.score = np.zeros(self.grid.size)
+        ok = self.inside & ~self.masked
+        self.score[ok] = _guess.texture(self.ref.gx, self.ref.gy, self.xs[ok], self.ys[ok], h)
+
+    # ------------------------------------------------------------------ helpers
+    def attrs(self) -> dict:
+        return {"subset_px": self.subset, "step_px": self.step,
+                "shape_function": self.shape_function, "interpolation": self.interpolation,
+                "presmoothing": self.presmoothing, "criterion": "znssd",
+                "max_iterations": self.max_iterations, "convergence_tol_px": self.convergence_tol,
+                "min_zncc": self.min_zncc, "min_contrast": self.min_contrast,
+                "search_px": self.search}
+
+    def _args(self, cur):
+        return (self.xs, self.ys, self.ref.nodes, self.ref.gx, self.ref.gy, cur.coef, self.h,
+                self.kind, self.shape_function == "affine", self.max_iterations,
+                self.convergence_tol, self.min_contrast * self.ref.range, self.min_zncc,
+                float(self.subset))
+
+    def _solve(self, idx, p0, cur, out):
+        idx = np.ascontiguousarray(idx, dtype=np.int64)
+        if idx.size:
+            a = self._args(cur)
+            icgn.solve_many(idx, np.ascontiguousarray(p0, dtype=np.float64), *a, *out)
+
+    def _seed_round(self, todo, cur, out, state, prior):
+        """Seeds among ``todo`` points: matchTemplate + IC-GN; returns the seeds solved OK."""
+        cand = np.flatnonzero(todo)
+        seeds = _guess.pick_seeds(cand, self.score, self.grid.shape, self.n_seeds)
+        have = np.zeros(self.nreg, bool)
+        have[self.region[seeds]] = True
+        extra = [cand[self.region[cand] == r][np.argmax(self.score[cand[self.region[cand] == r]])]
+                 for r in range(self.nreg) if not have[r] and np.any(self.region[cand] == r)]
+        seeds = np.concatenate([seeds, np.asarray(extra, dtype=np.int64)])
+        p0 = np.zeros((seeds.size, 6))
+        for j, s in enumerate(seeds):
+            u0, v0 = prior[s] if np.all(np.isfinite(prior[s])) else (0.0, 0.0)
+            u, v, _ = _guess.match(self.ref.smooth32, cur.smooth32, int(self.xs[s]),
+                                   int(self.ys[s]), self.h, u0, v0, self.search)
+            p0[j, 0], p0[j, 3] = u, v
+        self._solve(seeds, p0, cur, out)
+        state[seeds] = 1
+        return seeds[out[3][seeds] == icgn.OK]
+
+    # ------------------------------------------------------------------ main
+    def run(self, current: np.ndarray, initial_guess=None):
+        """Correlate one current frame; returns (params (n,6), zncc, iterations, status)."""
+        cur = prepare(current, kind=self.kind, presmoothing=self.presmoothing, reference=False,
+                      h=self.h, name="current")
+        if cur.shape != self.shape:
+            raise ValueError(f"current: shape {cur.shape} differs from the reference "
+                             f"{self.shape}; frames of one test must share the camera size")
+        n = self.grid.size
+        out = (np.full((n, 6), np.nan), np.full(n, np.nan), np.zeros(n, np.int32),
+               np.zeros(n, np.uint8))
+        state = np.zeros(n, np.int8)
+        state[self.masked] = 2
+        out[3][self.masked] = Status.MASKED
+        out[3][~self.masked & ~self.inside] = Status.OUT_OF_IMAGE
+        state[~self.masked & ~self.inside] = 1
+        prior = self._initial(initial_guess)
+        a = self._args(cur)
+        if prior.shape[1] == 6:  # warm start: every point from its own guess, in parallel
+            have = (state == 0) & np.all(np.isfinite(prior), axis=1)
+            idx = np.flatnonzero(have)
+            self._solve(idx, prior[idx], cur, out)
+            state[idx] = 1
+            retry = idx[out[3][idx] != icgn.OK]
+            state[retry] = 0  # failed warm starts get a second chance by propagation
+            sources = idx[out[3][idx] == icgn.OK]
+            if sources.size:
+                icgn.propagate(sources, state, self.nbr, self.region, self.nreg, *a, *out)
+            prior = prior[:, [0, 3]]
+        for _round in range(50):
+            todo = state == 0
+            if not todo.any():
+                break
+            seeds = self._seed_round(todo, cur, out, state, prior)
+            if seeds.size:
+                icgn.propagate(seeds, state, self.nbr, self.region, self.nreg, *a, *out)
+        return out
+
+    def _initial(self, initial_guess) -> np.ndarray:
+        """Per-point prior: (n, 6) warm start, or (n, 2) (u, v) centres for the seed search."""
+        n = self.grid.size
+        if initial_guess is None:
+            return np.zeros((n, 2))
+        if isinstance(initial_guess, xr.Dataset):
+            names = [k for k in PARAM_META if k in initial_guess]
+            if "u" not in names or "v" not in names:
+                raise ValueError("initial_guess: a Dataset needs variables u and v")
+            g = np.stack([np.asarray(initial_guess[k]) if k in names
+                          else np.zeros(self.grid.shape) for k in PARAM_META], axis=-1)
+            return g.reshape(n, 6)
+        g = np.asarray(initial_guess, dtype=np.float64)
+        if g.shape == (2,):
+            return np.tile(g, (n, 1))
+        if g.shape in ((n, 6), self.grid.shape + (6,)):
+            return g.reshape(n, 6).copy()
+        raise ValueError(f"initial_guess: shape {g.shape} not understood; give (u, v), an "
+                         f"array {self.grid.shape + (6,)} or a Dataset with u, v on the grid")
+
+    def to_dataset(self, out) -> xr.Dataset:
+        p, zncc, it, status = out
+        shp = self.grid.shape
+        data = {k: (("y", "x"), p[:, j].reshape(shp), {"units": unit, "long_name": ln})
+                for j, (k, (unit, ln)) in enumerate(PARAM_META.items())}
+        data["zncc"] = (("y", "x"), zncc.reshape(shp),
+                        {"units": "1", "long_name": "zero-normalised cross-correlation "
+                         "(1 - ZNSSD/2) at the solution"})
+        data["status"] = (("y", "x"), status.reshape(shp), flag_attrs())
+        data["iterations"] = (("y", "x"), it.reshape(shp),
+                              {"units": "1", "long_name": "IC-GN iterations"})
+        coords = {"y": ("y", self.grid.y, {"units": "px", "long_name": "subset centre row"}),
+                  "x": ("x", self.grid.x, {"units": "px", "long_name": "subset centre column"})}
+        return xr.Dataset(data, coords=coords, attrs=self.attrs())
+
+
+def correlate(reference: np.ndarray, current: np.ndarray, *, subset: int = 25, step: int = 8,
+              roi=None, mask=None, shape_function: str = "affine",
+              interpolation: str = "bspline3", presmoothing: str = "gaussian5",
+              max_iterations: int = 50, convergence_tol: float = 1e-4, min_zncc: float = 0.6,
+              min_contrast: float = 1e-3, search_px: int | None = None,
+              threads: int | None = None, initial_guess=None) -> xr.Dataset:
+    """Subset DIC of ``current`` against ``reference`` (2-D uint8/uint16/float arrays).
+
+    Returns a Dataset on dims ("y", "x") (subset-centre pixel coordinates) with ``u, ux, uy,
+    v, vx, vy`` (affine warp, Table III), ``zncc``, ``status`` (uint8 Status flags) and
+    ``iterations``; method parameters in attrs. ``initial_guess``: None (seed search around
+    zero motion), a uniform ``(u, v)`` around which seeds are searched, or a per-point warm
+    start (a Dataset with u, v[, ux, ...] on this grid, or an array (ny, nx, 6)).
+    ``search_px`` is the seed search radius (default max(3 subset, 64) px).
+    """
+    set_threads(threads)
+    c = Correlator(reference, subset=subset, step=step, roi=roi, mask=mask,
+                   shape_function=shape_function, interpolation=interpolation,
+                   presmoothing=presmoothing, max_iterations=max_iterations,
+                   convergence_tol=convergence_tol, min_zncc=min_zncc,
+                   min_contrast=min_contrast, search_px=search_px)
+    return c.to_dataset(c.run(current, initial_guess))

@@ -1,0 +1,71 @@
+"""Integer-pixel initial guess at seed points with ``cv2.matchTemplate`` (TM_CCOEFF_NORMED).
+
+Seeds are the best-textured valid points of a coarse block partition of the grid (texture =
+sum of the squared reference gradient over the subset, the denominator of the Cramer-Rao
+bound). Each seed's reference subset is searched in a window of +-``search`` px around the
+predicted position, so jumps much larger than a subset are found. The integer peak is the
+IC-GN start (``subpixel=True`` adds a parabola fit through the peak, used by the benchmark's
+naive baseline); keeping the start integer makes zero motion come out exactly zero.
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+
+def texture(gx: np.ndarray, gy: np.ndarray, xs: np.ndarray, ys: np.ndarray, h: int) -> np.ndarray:
+    """Sum over each subset of |grad f|^2 (flat points ``xs, ys``)."""
+    e = (gx * gx + gy * gy).astype(np.float64)
+    box = cv2.boxFilter(e, cv2.CV_64F, (2 * h + 1, 2 * h + 1), normalize=False,
+                        borderType=cv2.BORDER_CONSTANT)
+    return box[ys, xs]
+
+
+def pick_seeds(candidates: np.ndarray, score: np.ndarray, grid_shape: tuple[int, int],
+               n_seeds: int) -> np.ndarray:
+    """Best-scoring candidate (flat index) in each of ~n_seeds blocks of the grid."""
+    if candidates.size == 0:
+        return candidates
+    ny, nx = grid_shape
+    nb = max(1, int(round(np.sqrt(n_seeds))))
+    by = np.minimum((candidates // nx) * nb // max(ny, 1), nb - 1)
+    bx = np.minimum((candidates % nx) * nb // max(nx, 1), nb - 1)
+    block = by * nb + bx
+    order = np.lexsort((-score[candidates], block))
+    first = np.ones(order.size, dtype=bool)
+    first[1:] = block[order][1:] != block[order][:-1]
+    return candidates[order[first]]
+
+
+def _parabola(c_m: float, c_0: float, c_p: float) -> float:
+    den = c_m - 2.0 * c_0 + c_p
+    if not den < 0:
+        return 0.0
+    return float(np.clip(0.5 * (c_m - c_p) / den, -0.5, 0.5))
+
+
+def match(ref32: np.ndarray, cur32: np.ndarray, xc: int, yc: int, h: int, u0: float, v0: float,
+          search: int, subpixel: bool = False) -> tuple[float, float, float]:
+    """Displacement (u, v) [px] and peak TM_CCOEFF_NORMED of one subset; NaN if impossible."""
+    rows, cols = cur32.shape
+    tpl = ref32[yc - h:yc + h + 1, xc - h:xc + h + 1]
+    if tpl.shape != (2 * h + 1, 2 * h + 1) or float(tpl.std()) == 0.0:
+        return np.nan, np.nan, np.nan
+    cx = int(round(xc + u0))
+    cy = int(round(yc + v0))
+    x0, x1 = max(cx - h - search, 0), min(cx + h + search + 1, cols)
+    y0, y1 = max(cy - h - search, 0), min(cy + h + search + 1, rows)
+    if x1 - x0 < tpl.shape[1] or y1 - y0 < tpl.shape[0]:
+        return np.nan, np.nan, np.nan
+    res = cv2.matchTemplate(cur32[y0:y1, x0:x1], tpl, cv2.TM_CCOEFF_NORMED)
+    res = np.nan_to_num(res, nan=-1.0)
+    iy, ix = np.unravel_index(int(np.argmax(res)), res.shape)
+    peak = float(res[iy, ix])
+    sx = sy = 0.0
+    if subpixel and 0 < ix < res.shape[1] - 1:
+        sx = _parabola(res[iy, ix - 1], peak, res[iy, ix + 1])
+    if subpixel and 0 < iy < res.shape[0] - 1:
+        sy = _parabola(res[iy - 1, ix], peak, res[iy + 1, ix])
+    u = x0 + ix + h + sx - xc
+    v = y0 + iy + h + sy - yc
+    return float(u), float(v), peak

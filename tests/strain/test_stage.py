@@ -102,3 +102,14 @@ def test_thinning_with_bottom_edge_zone(tmp_path):
     np.testing.assert_allclose(out.thinning_integral_mm.values, truth, atol=5e-3)
     np.testing.assert_allclose(out.thinning_difference_mm.values,
                                out.thinning_edges_mm.values - out.thinning_integral_mm.values)
+
+
+def test_cli_commands_match_stage(stage_files, tmp_path):
+    from vppdic.cli import main
+    tmp, s, pr = stage_files
+    assert main(["strain", str(tmp / "dic.nc"), str(tmp_path / "s.nc")]) == 0
+    assert main(["profiles", str(tmp_path / "s.nc"), str(tmp / "dic.nc"), str(tmp / "ingest.nc"),
+                 str(tmp_path / "p.nc")]) == 0
+    with xr.open_dataset(tmp_path / "p.nc", engine="h5netcdf") as again:
+        np.testing.assert_array_equal(again.curvature_per_mm.values, pr.curvature_per_mm.values)
+    assert main(["strain", str(tmp / "dic.nc"), str(tmp_path / "x.nc"), "--window", "8"]) == 2

@@ -31,7 +31,7 @@ def plot_strain_maps(strain: xr.Dataset, index: int, path, *, pixel_size_mm: flo
     """Full-field exx and eyy of one frame in the specimen frame."""
     X, Y = pixel_to_specimen(strain.x.values, strain.y.values, pixel_size_mm=pixel_size_mm,
                              origin_x_px=origin_x_px, origin_y_px=origin_y_px)
-    fig, axes = new_figure(1, 2, width_in=10, height_in=3.4)
+    fig, axes = new_figure(2, 1, width_in=11, height_in=3.4)
     seq = strain if "frame" in strain["exx"].dims else strain.expand_dims(frame=[0])
     for ax, name in zip(axes[0], ("exx", "eyy")):
         f = seq[name].isel(frame=index).values

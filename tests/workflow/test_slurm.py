@@ -172,5 +172,6 @@ def test_demo_campaign_through_slurm_equals_local_run(slurm_cluster, tmp_path):
         assert sorted(a) == sorted(b), rel
         differ = [k for k in a if not _same(a[k], b[k])]
         assert not differ, f"{rel}: SLURM and --cores 2 differ in {differ[:10]}"
-    for rel in (p for p in local if p.suffix == ".csv"):
-        assert (work / "results" / rel).read_bytes() == (work / "results_local" / rel).read_bytes()
+    # Rendered images, logs in the lab's formats, manifests and tables: byte for byte.
+    for rel in (p for p in local if p.suffix in {".csv", ".tif", ".tiff", ".yaml"}):
+        assert (work / "results" / rel).read_bytes() == (work / "results_local" / rel).read_bytes(), rel

@@ -25,7 +25,7 @@ max-status-checks-per-second: 1
 
 # One sbatch array per rule for the per-test (and per-chunk) rules; the plugin groups the jobs
 # of one rule that are ready together (needs plugin >= 1.9, checked with 2.8.0).
-slurm-array-jobs: "ingest,dic,dic_chunk,strain,profiles,stiffness,models"
+slurm-array-jobs: "synth,ingest,dic,dic_chunk,strain,profiles,stiffness,models"
 
 default-resources:
   mem_mb: 2000

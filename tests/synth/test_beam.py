@@ -1,0 +1,140 @@
+"""Virtual beam: section law calibrated to Table II, exact four-point kinematics, side-face
+field that satisfies its own definitions (issue 3 'Done when')."""
+import numpy as np
+import pytest
+from scipy import integrate
+
+from vppdic.mechanics import fourpoint
+from vppdic.synth import beam as B
+from vppdic.synth import fields as F
+from vppdic.synth.history import BeamTest
+from vppdic.synth.scene import Scene
+
+from synth_specs import BEAM, make
+
+TABLE_II = [(23, 16e5, 47e4), (52, 32e5, 73e4), (75, 48e5, 106e4), (91, 68e5, 133e4)]
+GEOM = B.FourPoint(480.0, 120.0)
+
+
+@pytest.fixture(scope="module")
+def laws():
+    return {p: B.calibrate_section_law(ei, ep, GEOM, sharpness=0.3) for p, ei, ep in TABLE_II}
+
+
+@pytest.mark.parametrize("p,ei,ep", TABLE_II)
+def test_load_displacement_has_table_ii_rigidities(laws, p, ei, ep):
+    law = laws[p]
+    M_small = GEOM.moment_at_crosshead(law, 1e-6)
+    assert GEOM.equivalent_tangent_EI(law, M_small)[0] == pytest.approx(ei, rel=1e-5)
+    # the lab's fit: elastic four-point formula on the slope of P(delta) over 45-90 mm
+    d = np.linspace(45, 90, 301)
+    P = fourpoint.load_from_moment(GEOM.moment_at_crosshead(law, d), GEOM.a_mm)
+    k = np.polyfit(d, P, 1)[0]
+    assert fourpoint.ei_from_load_point_slope(k, 480.0, 120.0) == pytest.approx(ep, rel=1e-4)
+    # curve is smooth and softening: tangent EI decreases monotonically
+    Ms = GEOM.moment_at_crosshead(law, np.linspace(0.01, 90, 200))
+    assert np.all(np.diff(GEOM.equivalent_tangent_EI(law, Ms)) < 0)
+
+
+def test_deflections_match_the_foundation_section_integral(laws):
+    law = laws[91]
+    for M in (50.0, 2000.0, 9000.0):
+        da, dm = GEOM.deflections(law, M)
+        qa, qm = fourpoint.deflections_from_section_law(M, law.curvature, 480.0, 120.0)
+        assert da[0] == pytest.approx(qa, rel=1e-8) and dm[0] == pytest.approx(qm, rel=1e-8)
+        J = integrate.quad(lambda m: law.curvature(m) * m, 0, M, epsrel=1e-13, limit=200)[0]
+        assert law.first_moment_integral(M) == pytest.approx(J, rel=1e-8)
+    d = np.array([0.5, 10.0, 45.0, 90.0])
+    np.testing.assert_allclose(GEOM.deflections(law, GEOM.moment_at_crosshead(law, d))[0], d, rtol=1e-12)
+
+
+def test_unloading_matches_sections_unloading_from_their_own_peak(laws):
+    law = laws[52]
+    test = BeamTest(law, GEOM, 40.0, 52.0, 10 / 60, 90.0, 5.0)
+    t = test.t_load_s + test.hold_s + 60.0  # one minute into unloading
+    st = test.state(t)
+    Mp = test.peak_moment_Nmm
+    x = np.unique(np.concatenate([np.linspace(0, 120, 4001), np.linspace(120, 240, 2001)]))
+    m_peak = fourpoint.moment_along_span(x, 2 * Mp / 120, 480, 120)
+    m_now = fourpoint.moment_along_span(x, st["load_N"][0], 480, 120)
+    kappa = law.curvature(m_peak) - (m_peak - m_now) / law.EI_i_Nmm2
+    da, dm = fourpoint.deflections_from_curvature(x, kappa, 120.0, 480.0)
+    assert st["crosshead_mm"][0] == pytest.approx(80.0, rel=1e-12)
+    assert da == pytest.approx(st["crosshead_mm"][0], rel=2e-5)
+    assert dm == pytest.approx(st["midspan_deflection_mm"][0], rel=2e-5)
+    # hold: load constant for 5 s at the peak; the log ends at zero load
+    hold = test.state(np.linspace(test.t_load_s, test.t_load_s + 5.0, 6))["load_N"]
+    assert np.ptp(hold) < 1e-9
+    assert test.state(test.t_end_s)["load_N"][0] == pytest.approx(0.0, abs=1e-9)
+
+
+def kin(**kw):
+    base = dict(height_mm=40.0, curvature_per_mm=0.004, neutral_axis_mm=6.0, poisson=0.3,
+                thinning_zone_mm=0.5, thinning_length_mm=4.0, rigid_v_mm=3.0)
+    return B.BeamKinematics(**{**base, **kw})
+
+
+def test_exx_is_linear_through_the_height_with_the_stated_neutral_axis():
+    k = kin()
+    y = np.linspace(-20, 20, 41)
+    for x in (-50.0, 0.0, 30.0):
+        exx, _, _, _ = k.gradient_mm(np.full_like(y, x), y)
+        np.testing.assert_allclose(exx, -0.004 * (y - 6.0), atol=1e-15)
+        assert np.polyfit(y, exx, 1)[1] / -np.polyfit(y, exx, 1)[0] == pytest.approx(6.0)
+    assert k.top_strain == pytest.approx(-0.004 * 14) and k.bottom_strain == pytest.approx(0.004 * 26)
+
+
+def test_integrated_eyy_equals_the_stated_thinning():
+    k = kin()
+    I = integrate.quad(k.eyy_mm, -20, 20, epsabs=1e-14, epsrel=1e-13, limit=200)[0]
+    assert -I == pytest.approx(k.thinning_mm, rel=1e-10)
+    _, v_top = k.displacement_mm(0.0, 20.0)
+    _, v_bot = k.displacement_mm(0.0, -20.0)
+    assert v_bot - v_top == pytest.approx(k.thinning_mm, rel=1e-12)
+    # the zone term is concentrated at the bottom: most of it within 3 decay lengths
+    z = kin(curvature_per_mm=0.0)
+    part = integrate.quad(z.eyy_mm, -20, -8)[0]
+    assert -part / z.thinning_mm > 0.95
+
+
+FIELDS = [F.RigidField(1.3, -0.7, 0.03, 40.0, 30.0), F.AffineField(0.2, 0.01, 0.02, -0.1, -0.005, 0.015, 5, 5),
+          F.SinusoidField(0.4, 33.0, "x", "v", 0.3), F.SinusoidField(0.4, 21.0, "y", "u"),
+          F.SpecimenToPixels(kin(), 0.2, 100.0, 80.0)]
+
+
+@pytest.mark.parametrize("fld", FIELDS, ids=lambda f: type(f).__name__)
+def test_gradients_are_the_exact_derivatives(fld):
+    rng = np.random.default_rng(0)
+    x, y = rng.uniform(0, 200, 50), rng.uniform(0, 160, 50)
+    h = 1e-4
+    up, vp = fld.displacement(x + h, y)
+    um, vm = fld.displacement(x - h, y)
+    uq, vq = fld.displacement(x, y + h)
+    un, vn = fld.displacement(x, y - h)
+    fd = ((up - um) / (2 * h), (uq - un) / (2 * h), (vp - vm) / (2 * h), (vq - vn) / (2 * h))
+    for a, b in zip(fld.gradient(x, y), fd):
+        np.testing.assert_allclose(a, b, atol=1e-8)
+
+
+def test_neutral_axis_moves_up_with_load_and_as_vacuum_decreases():
+    M = np.linspace(0, 20000, 50)
+    y91 = B.neutral_axis_mm(M, 1000.0, 91.0, 40.0)
+    y23 = B.neutral_axis_mm(M, 1000.0, 23.0, 40.0)
+    assert y91[0] == 0 and np.all(np.diff(y91) > 0) and np.all(y23[1:] > y91[1:])
+
+
+def test_scene_truth_in_pixels_follows_the_specimen_field():
+    s = Scene(make(BEAM))
+    kinem = s.beam_kinematics(2)
+    ps, ox, oy = s.pixel_size_mm, s.origin_x_px, s.origin_y_px
+    rows = np.arange(20, 90, dtype=float)
+    x = np.full_like(rows, ox + 10)
+    exx, eyy, exy = s.truth_strain(2, x, rows)
+    y_mm = (oy - rows) * ps
+    np.testing.assert_allclose(exx, -kinem.curvature_per_mm * (y_mm - kinem.neutral_axis_mm), atol=1e-14)
+    np.testing.assert_allclose(eyy, kinem.eyy_mm(y_mm), atol=1e-14)
+    u, v = s.truth_displacement(2, x, rows)
+    um, vm = kinem.displacement_mm((x - ox) * ps, y_mm)
+    np.testing.assert_allclose(u, um / ps, atol=1e-12)
+    np.testing.assert_allclose(v, -vm / ps, atol=1e-12)
+    assert np.all(s.truth_displacement(0, x, rows)[1] == 0)  # zero load at frame 0

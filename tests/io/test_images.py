@@ -108,9 +108,9 @@ def test_colour_and_multipage_rejected(tmp_path):
 def test_hashes_match_hashlib_in_order(tmp_path):
     rng = np.random.default_rng(1)
     paths = []
-    for i in range(4):
+    for i, size in enumerate((0, 1, (1 << 24) + 5, 3 << 20)):  # empty, tiny, 2 chunks, 1 chunk
         p = tmp_path / f"f{i}.bin"
-        p.write_bytes(rng.bytes(int(rng.integers(0, 3 << 24))))  # up to 48 MiB: several chunks
+        p.write_bytes(rng.bytes(size))
         paths.append(p)
     want = [hashlib.sha256(p.read_bytes()).hexdigest() for p in paths]
     assert hash_files(paths, workers=3) == want

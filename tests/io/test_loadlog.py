@@ -109,11 +109,20 @@ def test_utf8_file_read_as_cp1252_is_mojibake_not_success(tmp_path):
                  encoding="cp1252")
 
 
+def test_double_encoded_utf8_rejected(tmp_path):
+    path = write(tmp_path, "Prüfer;Müller\nZeit (s);Weg (mm);Kraft (N)\n0;0;0\n".encode("utf-8")
+                 .decode("cp1252"))
+    expect_error(path, f"{path}: line 1: text is UTF-8 encoded twice ('PrÃ¼fer;MÃ¼ller', mojibake "
+                 "such as 'Ã¼' for 'ü'); re-export the file from the load-frame software")
+    ok = write(tmp_path, "Prüfer;Müller °C\nZeit (s);Weg (mm);Kraft (N)\n0;0;0\n", name="ok.csv")
+    assert read_load_log(ok).attrs["metadata"]["Prüfer"] == "Müller °C"
+
+
 def test_replacement_characters_rejected(tmp_path):
     path = write(tmp_path, "Operator,M\ufffdller\nTime (s),Ext (mm),Load (N)\n0,0,0\n")
     expect_error(path, f"{path}: line 1: contains U+FFFD replacement characters ('Operator,M\ufffdller'): "
                  "the file was damaged by an earlier bad conversion; re-export it from the "
-                 "load-frame software", encoding="utf-8")
+                 "load-frame software")
 
 
 def test_ambiguous_length_columns_need_override(tmp_path):

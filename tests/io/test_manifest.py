@@ -89,6 +89,10 @@ def test_schema_errors(changes, expected):
      "t/manifest.yaml: field specimen.skin_thickness_mm: found 25.0; expected less than half of "
      "geometry.height_mm = 40.0"),
     ({"images__count": 0}, "t/manifest.yaml: field images.count: found 0; expected at least 1 frame"),
+    ({"video_gauge": {"file": "vg.csv", "time_column": "Time (s)", "lines": [
+        {"name": "top", "column": "Top", "y_mm": 25.0, "x_from_mm": -40.0, "x_to_mm": 40.0}]}},
+     "t/manifest.yaml: field video_gauge.lines.0.y_mm: found 25.0; expected within +-20.0 mm "
+     "(half the beam height)"),
 ])
 def test_physical_errors(changes, expected):
     assert message(bad(**changes)) == expected

@@ -75,3 +75,21 @@ def test_log_must_cover_frames():
                                "timestamps, or whether the log was cut short)")
     with pytest.raises(SyncError, match="frames 0 "):
         interpolate_at_frames(t + 1, t, np.arange(5.0))
+
+
+def test_video_gauge_reader(tmp_path):
+    from vppdic.io import read_video_gauge
+
+    spec = {"file": "vg.csv", "time_column": "Time (min)", "strain_unit": "ustrain",
+            "lines": [{"name": "top", "column": "Top strain", "y_mm": 15.0, "x_from_mm": -40.0,
+                       "x_to_mm": 40.0}]}
+    path = write(tmp_path, "Time (min),Top strain,Other\n0,0,1\n1,-500,2\n2,,3\n", name="vg.csv")
+    df = read_video_gauge(path, spec)
+    np.testing.assert_array_equal(df["time_s"], [0, 60])
+    np.testing.assert_allclose(df["top"], [0, -5e-4], rtol=1e-15)
+    assert df.attrs["dropped_rows"] == 1
+    spec["lines"][0]["column"] = "Bottom strain"
+    with pytest.raises(ValueError) as info:
+        read_video_gauge(path, spec)
+    assert str(info.value) == (f"{path}: line 1: no column 'Bottom strain' (manifest "
+                               "video_gauge.lines.0.column); the header has: 'Time', 'Top strain', 'Other'")

@@ -42,7 +42,9 @@ def decode_text(path: Path, encoding: str | None) -> tuple[str, str]:
     raw = path.read_bytes()
     if encoding is None:
         try:
-            return raw.decode("utf-8-sig"), "utf-8"
+            text = raw.decode("utf-8-sig")
+            _check_decoded(path, text, "utf-8")
+            return text, "utf-8"
         except UnicodeDecodeError as exc:
             line = raw[:exc.start].count(b"\n") + 1
             bad = raw[exc.start:exc.start + 1]
@@ -70,6 +72,13 @@ def decode_text(path: Path, encoding: str | None) -> tuple[str, str]:
                              f"{', '.join(SUGGESTED_ENCODINGS)})") from None
     if text.startswith("\ufeff"):
         text = text[1:]
+    _check_decoded(path, text, encoding)
+    return text, encoding
+
+
+def _check_decoded(path: Path, text: str, encoding: str) -> None:
+    """Reject decoded text with U+FFFD, C1 controls or mojibake (see :func:`decode_text`)."""
+    utf = encoding.lower().replace("-", "").replace("_", "").startswith("utf")
     for lineno, line in enumerate(text.splitlines(), start=1):
         if "\ufffd" in line:
             raise LogFormatError(f"{path}: line {lineno}: contains U+FFFD replacement characters "
@@ -79,12 +88,14 @@ def decode_text(path: Path, encoding: str | None) -> tuple[str, str]:
             raise LogFormatError(f"{path}: line {lineno}: decoding as {encoding} gives control "
                                  f"characters ({line.strip()[:60]!r}); this is not the file's "
                                  f"encoding (try utf-8 or {', '.join(SUGGESTED_ENCODINGS)})")
-        if not encoding.lower().replace("-", "").replace("_", "").startswith("utf") \
-                and _is_utf8_mojibake(line, encoding):
+        if not utf and _is_utf8_mojibake(line, encoding):
             raise LogFormatError(f"{path}: line {lineno}: decoding as {encoding} gives mojibake "
                                  f"({line.strip()[:60]!r}); the file is UTF-8: drop the "
                                  f"encoding option (or pass encoding='utf-8')")
-    return text, encoding
+        if utf and _is_double_encoded(line):
+            raise LogFormatError(f"{path}: line {lineno}: text is UTF-8 encoded twice "
+                                 f"({line.strip()[:60]!r}, mojibake such as 'Ã¼' for 'ü'); "
+                                 f"re-export the file from the load-frame software")
 
 
 def _is_utf8_mojibake(line: str, encoding: str) -> bool:
@@ -101,6 +112,19 @@ def _is_utf8_mojibake(line: str, encoding: str) -> bool:
         return True
     except UnicodeDecodeError:
         return False
+
+
+def _is_double_encoded(line: str) -> bool:
+    """True when a UTF-8 line is really UTF-8 bytes shown through cp1252 and encoded again."""
+    if line.isascii():
+        return False
+    for enc in SUGGESTED_ENCODINGS:
+        try:
+            line.encode(enc).decode("utf-8")
+            return True
+        except UnicodeError:
+            continue
+    return False
 
 
 def sniff_delimiter(lines: list[str]) -> str:

@@ -1,7 +1,7 @@
 """Reader of the optional video-gauge (virtual extensometer) export named in the manifest.
 
 The manifest gives the time column and one strain column per gauge line by header name
-(``video_gauge.time_column`` in s, ``video_gauge.lines[*].column``, unit ``strain_unit``:
+(``video_gauge.time_column``, in s unless its header gives a time unit, ``video_gauge.lines[*].column``, unit ``strain_unit``:
 "1", "%" or "ustrain"). Returns strains as dimensionless numbers; rows with an empty/NaN
 value in any used column are dropped and counted in ``attrs["dropped_rows"]``.
 """
@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from vppdic.io.tabular import LogFormatError, check_time, locate_table, parse_column
+from vppdic.units import TIME_TO_S
 
 STRAIN_FACTOR = {"1": 1.0, "%": 1e-2, "ustrain": 1e-6}
 
@@ -33,7 +34,12 @@ def read_video_gauge(path: str | Path, spec: Mapping[str, Any]) -> pd.DataFrame:
     table = locate_table(path, encoding=spec.get("encoding"))
     factor = STRAIN_FACTOR[spec.get("strain_unit", "1")]
     jt = _index(table, spec["time_column"], "video_gauge.time_column")
-    cols = {"time_s": parse_column(table, jt)}
+    unit = table.units[jt]
+    key = "s" if unit is None else unit.strip().lower()
+    if key not in TIME_TO_S:
+        raise LogFormatError(f"{table.path}: line {table.header_line}: column {table.names[jt]!r}: "
+                             f"unknown time unit {unit!r}; expected one of {', '.join(sorted(TIME_TO_S))}")
+    cols = {"time_s": parse_column(table, jt) * TIME_TO_S[key]}
     for i, line in enumerate(spec["lines"]):
         j = _index(table, line["column"], f"video_gauge.lines.{i}.column")
         cols[line["name"]] = parse_column(table, j) * factor

@@ -189,26 +189,22 @@ def solve_plastic_increment(excess_stress, ebar, A, B, n, stiffness, *, tol=1e-1
     and concave, so Newton from dg = 0 converges monotonically from below (never overshoots
     into eps_p < ebar); iterates are also clipped to the bracket [0, (s - A)/k].
     """
-    s, eb = np.broadcast_arrays(np.asarray(excess_stress, float), np.asarray(ebar, float))
-    shape = s.shape
-    s, eb = s.reshape(-1), eb.reshape(-1)
-    A, B, n, k = (np.broadcast_to(np.asarray(v, float), shape).reshape(-1)
-                  for v in (A, B, n, stiffness))
+    s, eb, A, B, n, k = np.broadcast_arrays(*(np.asarray(v, float) for v in
+                                              (excess_stress, ebar, A, B, n, stiffness)))
     inv_n = 1.0 / n
     hi = np.maximum((s - A) / k, 0.0)
+    k_B = k / B
     dg = np.zeros(s.shape)
-    idx = np.arange(s.size)
     for _ in range(max_iter):
-        if idx.size == 0:
+        r = np.maximum(s - k * dg - A, 0.0) / B
+        rp = r ** (inv_n - 1.0)
+        G = eb + dg - r * rp
+        new = np.minimum(np.maximum(dg - G / (1.0 + inv_n * rp * k_B), 0.0), hi)
+        change = np.abs(new - dg)
+        dg = new
+        if not np.any(change > tol * (dg + eb) + 1e-300):
             break
-        d, kf, Bf, inf = dg[idx], k[idx], B[idx], inv_n[idx]
-        r = np.maximum(s[idx] - kf * d - A[idx], 0.0) / Bf
-        G = eb[idx] + d - r**inf
-        dG = 1.0 + inf * r ** (inf - 1.0) * kf / Bf
-        new = np.clip(d - G / dG, 0.0, hi[idx])
-        dg[idx] = new
-        idx = idx[np.abs(new - d) > tol * (new + eb[idx]) + 1e-300]
-    return dg.reshape(shape)
+    return dg
 
 
 def uniaxial_update(strain_old, strain_new, eps_p, ebar, law: UniaxialLaw, *,

@@ -105,22 +105,31 @@ def exact_curve(law: SmoothOnsetSoftening, load_N, support_span_mm: float, a_mm:
     return out[:, 0], out[:, 1]
 
 
+_TABLES: dict = {}
+
+
 def load_at_deflection(law: SmoothOnsetSoftening, delta_mm, support_span_mm: float, a_mm: float,
                        *, measured_at: str = "load_point", p_max_N: float = 1e4):
-    """Invert the exact curve: load [N] at the given deflections (monotone, bisection-free).
+    """Invert the exact curve: load [N] at the given deflections (monotone).
 
     A dense exact table in load (geometric near zero, 20000 nodes) is inverted by monotone
     cubic interpolation; the table is exact at its nodes and dense enough that the inversion
-    error is below 1e-7 relative (checked in the tests against direct evaluation).
+    error is below 1e-7 relative (tests compare tangents with the analytic derivative). Tables
+    are cached per (law, spans, measuring point).
     """
     d = np.asarray(delta_mm, float)
     top = max(float(np.max(d)) if d.size else 1.0, 1e-9)
-    p_hi = 1.0
-    while _deflection(law, p_hi, support_span_mm, a_mm, measured_at) < top and p_hi < p_max_N:
-        p_hi *= 2.0
-    loads = np.concatenate([[0.0], np.geomspace(p_hi * 1e-7, p_hi, 20000)])
-    defl = np.array([_deflection(law, p, support_span_mm, a_mm, measured_at) for p in loads])
-    return PchipInterpolator(defl, loads)(np.clip(d, 0.0, None))
+    key = (law, support_span_mm, a_mm, measured_at)
+    table = _TABLES.get(key)
+    if table is None or table[0] < top:
+        p_hi = 1.0
+        while _deflection(law, p_hi, support_span_mm, a_mm, measured_at) < top and p_hi < p_max_N:
+            p_hi *= 2.0
+        loads = np.concatenate([[0.0], np.geomspace(p_hi * 1e-7, p_hi, 20000)])
+        defl = np.array([_deflection(law, p, support_span_mm, a_mm, measured_at) for p in loads])
+        table = (float(defl[-1]), PchipInterpolator(defl, loads))
+        _TABLES[key] = table
+    return table[1](np.clip(d, 0.0, None))
 
 
 def _deflection(law, p, support_span_mm, a_mm, measured_at):

@@ -141,6 +141,10 @@ def fit_two_regions(x, y, *, window: float, contact: int = 0, plastic_fraction: 
     if not window > 0:
         raise ValueError(f"window must be > 0, got {window}")
     x_end = float(x[-1])
+    if x_end - x[contact] < window:
+        raise ValueError(f"the loaded part of the log spans {x_end - x[contact]:.3g}, less than one "
+                         f"fit window ({window:g}): the log is too short to fit a stiffness "
+                         "(lower window_mm only if the log really ends this early)")
     half = x[contact] + 0.5 * (x_end - x[contact])
     starts = np.arange(max(contact - 1, 0), x.size)
     starts = starts[x[starts] <= max(half, x[starts[0]])]

@@ -2,7 +2,7 @@
 
 Each function takes per-test data: ``results/stiffness/<test>.nc`` paths or opened Datasets
 (they hold the curves and the fits, see :mod:`vppdic.stages.stiffness`). Curves are coloured
-by vacuum; the EI_i and EI_p tangent lines are drawn over their fit windows.
+by vacuum; the EI_i and EI_p tangent lines (black dashed) are drawn over their fit windows.
 """
 from __future__ import annotations
 
@@ -36,18 +36,22 @@ def _slope_from_ei(ds: xr.Dataset, ei: float) -> float:
     return ei / float(conv(1.0, L, a))
 
 
-def _tangent(ax, x, y, slope, window, colour):
-    """Tangent line of ``slope`` through the curve at the window (drawn over the window)."""
+def _tangent(ax, x, y, slope, window):
+    """Tangent line of ``slope`` through the loading-branch data in the window (black dashed,
+    extended by a quarter window each side)."""
     lo, hi = window
     if not (np.isfinite(slope) and np.isfinite(lo) and np.isfinite(hi)):
         return
-    sel = (x >= lo) & (x <= hi)
+    ok = np.isfinite(x) & np.isfinite(y)
+    end = int(np.argmax(np.where(ok, x, -np.inf))) if ok.any() else 0
+    xl, yl = x[:end + 1], y[:end + 1]  # loading branch only (not the hold, not unloading)
+    sel = (xl >= lo) & (xl <= hi)
     if sel.sum() < 2:
         return
-    xc = np.mean(x[sel])
-    yc = np.mean(y[sel])
-    xs = np.array([lo, hi])
-    ax.plot(xs, yc + slope * (xs - xc), color=colour, lw=2.5, alpha=0.5, solid_capstyle="butt")
+    xc, yc = np.mean(xl[sel]), np.mean(yl[sel])
+    pad = 0.25 * (hi - lo)
+    xs = np.array([lo - pad, hi + pad])
+    ax.plot(xs, yc + slope * (xs - xc), color="black", ls="--", lw=1.0)
 
 
 def plot_load_displacement(tests: Iterable, out_png, *, title: str = "") -> Path:
@@ -67,10 +71,10 @@ def plot_load_displacement(tests: Iterable, out_png, *, title: str = "") -> Path
             ok = int(ds[f"status_{reg}_ld"]) == Status.OK
             ei = float(ds[f"EI_{reg}_ld_Nmm2"])
             if ok:
-                _tangent(ax, d, p, _slope_from_ei(ds, ei), ds[f"window_{reg}_ld_mm"].values, c)
+                _tangent(ax, d, p, _slope_from_ei(ds, ei), ds[f"window_{reg}_ld_mm"].values)
     ax.set_xlabel("displacement [mm]")
     ax.set_ylabel("load [N]")
-    ax.set_title(title or "Load-displacement (Fig. 3); thick: EI_i and EI_p fit windows")
+    ax.set_title(title or "Load-displacement (Fig. 3); dashed: EI_i and EI_p tangents")
     if seen:
         ax.legend(title="vacuum")
     save(fig, out_png)
@@ -95,10 +99,10 @@ def plot_moment_curvature(tests: Iterable, out_png, *, title: str = "") -> Path:
         for reg in ("i", "p"):
             if int(ds[f"status_{reg}_mk"]) == Status.OK:
                 _tangent(ax, k, m, float(ds[f"EI_{reg}_mk_Nmm2"]),
-                         ds[f"window_{reg}_mk_per_mm"].values, c)
+                         ds[f"window_{reg}_mk_per_mm"].values)
     ax.set_xlabel("curvature [1/mm]")
     ax.set_ylabel("moment [N mm]")
-    ax.set_title(title or "Moment-curvature from DIC (Fig. 4); thick: EI fit windows")
+    ax.set_title(title or "Moment-curvature from DIC (Fig. 4); dashed: EI_i and EI_p tangents")
     if seen:
         ax.legend(title="vacuum")
     save(fig, out_png)

@@ -15,7 +15,7 @@ from vppdic.cli import main
 from vppdic.io import read_provenance
 from vppdic.io.example import write_example_folder
 from vppdic.stages.ingest import ingest_test
-from vppdic.units import FORCE_TO_N, LENGTH_TO_MM
+from vppdic.units import LENGTH_TO_MM
 
 CONTRACT_ATTRS = ("test_id", "test_folder", "manifest_json", "vacuum_kPa", "width_mm", "height_mm",
                   "length_mm", "support_span_mm", "load_span_mm", "pixel_size_mm", "roi_px_json",
@@ -109,14 +109,15 @@ def test_converted_units_timestamps_volts_and_video_gauge(tmp_path):
     np.testing.assert_allclose(ds["pressure_kPa"], [91.0, 93.0], rtol=1e-15)
     assert ds.attrs["bit_depth"] == 8
     np.testing.assert_allclose(ds["videogauge_strain"].sel(vgline="top"), [0, -0.001], rtol=1e-15)
-    assert FORCE_TO_N["kn"] == 1000.0
+    np.testing.assert_allclose(ds["videogauge_strain"].sel(vgline="bottom"), [0, 0.0012], rtol=1e-15)
 
 
 def ingest_error(folder, out):
     with pytest.raises(ValueError) as info:
         ingest_test(folder, out)
     assert not out.exists()
-    assert [p.name for p in out.parent.iterdir()] == [] if out.parent.exists() else True
+    if out.parent.exists():  # no temporary or partial file either
+        assert list(out.parent.iterdir()) == []
     return str(info.value)
 
 

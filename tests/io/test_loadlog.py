@@ -6,7 +6,7 @@ import pytest
 
 from vppdic.io import read_load_log
 from vppdic.io.example import load_csv_text
-from vppdic.units import FORCE_TO_N, LENGTH_TO_MM
+from vppdic.units import FORCE_TO_N, LENGTH_TO_MM, TIME_TO_S
 
 BLUEHILL = """Sample label,S50-91kPa-01,
 Test date,12/12/2026,
@@ -161,13 +161,12 @@ def test_unknown_unit(tmp_path):
 
 def test_no_units_at_all(tmp_path):
     path = write(tmp_path, "Time,Extension,Load\n0,0,0\n1,1,1\n")
-    info = expect_error(path, f"{path}: line 1: no column with a time / length / force unit for "
+    expect_error(path, f"{path}: line 1: no column with a time / length / force unit for "
                         f"time, displacement, load; expected units - time: "
-                        f"{', '.join(sorted(read_load_log.__globals__['TIME_TO_S']))}; displacement: "
+                        f"{', '.join(sorted(TIME_TO_S))}; displacement: "
                         f"{', '.join(sorted(LENGTH_TO_MM))}; load: {', '.join(sorted(FORCE_TO_N))} "
                         "(columns without a unit: 'Time', 'Extension', 'Load'; give units as "
                         "'Name (unit)' or a units row like '(s),(mm),(N)')")
-    assert "line 1" in str(info.value)
 
 
 def test_unparseable_number_names_line_and_column(tmp_path):

@@ -6,3 +6,6 @@ or list of paths); both return ``xarray.Dataset`` objects with units on every va
 from vppdic.dic.engine import Correlator, correlate, set_threads
 
 __all__ = ["Correlator", "correlate", "set_threads"]
+from vppdic.dic.sequence import correlate_sequence, read_frame  # noqa: E402
+
+__all__ += ["correlate_sequence", "read_frame"]

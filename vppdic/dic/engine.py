@@ -141,7 +141,28 @@ class Correlator:
             p0[j, 0], p0[j, 3] = u, v
         self._solve(seeds, p0, cur, out)
         state[seeds] = 1
+        good = seeds[out[3][seeds] == icgn.OK]
+        if good.size:  # a seed much worse than the best one matched a wrong peak
+            bad = good[out[1][good] < out[1][good].max() - 0.1]
+            out[3][bad] = Status.LOW_ZNCC
+            out[0][bad] = np.nan
+        self._check_isolated(seeds, out)
+        self._isolated.append(seeds)
         return seeds[out[3][seeds] == icgn.OK]
+
+    def _check_isolated(self, idx, out):
+        """A point solved from its own template match (not from a solved neighbour) must be
+        as reliable as the points solved so far: ZNCC >= max(min_zncc, 5th percentile of
+        the OK points - 0.05), else LOW_ZNCC (a subset whose match left the image finds a
+        wrong peak with a mediocre ZNCC)."""
+        ok = out[3] == icgn.OK
+        ok[idx] = False
+        thr = self.min_zncc
+        if np.count_nonzero(ok) >= 20:
+            thr = max(thr, float(np.percentile(out[1][ok], 5)) - 0.05)
+        bad = idx[(out[3][idx] == icgn.OK) & ~(out[1][idx] >= thr)]
+        out[3][bad] = Status.LOW_ZNCC
+        out[0][bad] = np.nan
 
     # ------------------------------------------------------------------ main
     def run(self, current: np.ndarray, initial_guess=None):
@@ -161,6 +182,7 @@ class Correlator:
         state[~self.masked & ~self.inside] = 1
         prior = self._initial(initial_guess)
         a = self._args(cur)
+        self._isolated = []
         if prior.shape[1] == 6:  # warm start: every point from its own guess, in parallel
             have = (state == 0) & np.all(np.isfinite(prior), axis=1)
             idx = np.flatnonzero(have)
@@ -179,7 +201,41 @@ class Correlator:
             seeds = self._seed_round(todo, cur, out, state, prior)
             if seeds.size:
                 icgn.propagate(seeds, state, self.nbr, self.region, self.nreg, *a, *out)
+        rest = np.flatnonzero(state == 0)  # never reached: solve each from its own prior
+        if rest.size:
+            p0 = np.zeros((rest.size, 6))
+            p0[:, 0] = np.nan_to_num(prior[rest, 0])
+            p0[:, 3] = np.nan_to_num(prior[rest, 1])
+            self._solve(rest, p0, cur, out)
+            state[rest] = 1
+            self._isolated.append(rest)
+        if self._isolated:  # re-check every self-seeded point against the final OK set
+            self._check_isolated(np.concatenate(self._isolated), out)
+        self._check_neighbours(out)
         return out
+
+    def _check_neighbours(self, out):
+        """A solution farther than max(subset/2, 3) px from the median of its OK 4-neighbours
+        matched a wrong peak (typically a subset whose true match left the image): DIVERGED.
+        Real fields change by step x gradient (< 1 px) between neighbours."""
+        p, st = out[0], out[3]
+        ok = st == icgn.OK
+        nb = self.nbr
+        has = (nb >= 0)
+        nbok = has & ok[np.where(has, nb, 0)]
+        cnt = nbok.sum(axis=1)
+        cand = np.flatnonzero(ok & (cnt >= 1))
+        if cand.size == 0:
+            return
+        lim = max(self.subset / 2.0, 3.0)
+        bad = []
+        for comp in (0, 3):
+            vals = np.where(nbok[cand], p[np.where(has[cand], nb[cand], 0), comp], np.nan)
+            med = np.nanmedian(vals, axis=1)
+            bad.append(np.abs(p[cand, comp] - med) > lim)
+        bad = cand[bad[0] | bad[1]]
+        st[bad] = Status.DIVERGED
+        p[bad] = np.nan
 
     def _initial(self, initial_guess) -> np.ndarray:
         """Per-point prior: (n, 6) warm start, or (n, 2) (u, v) centres for the seed search."""
@@ -196,6 +252,8 @@ class Correlator:
         g = np.asarray(initial_guess, dtype=np.float64)
         if g.shape == (2,):
             return np.tile(g, (n, 1))
+        if g.shape in ((n, 2), self.grid.shape + (2,)):
+            return g.reshape(n, 2).copy()
         if g.shape in ((n, 6), self.grid.shape + (6,)):
             return g.reshape(n, 6).copy()
         raise ValueError(f"initial_guess: shape {g.shape} not understood; give (u, v), an "
@@ -229,7 +287,8 @@ def correlate(reference: np.ndarray, current: np.ndarray, *, subset: int = 25, s
     v, vx, vy`` (affine warp, Table III), ``zncc``, ``status`` (uint8 Status flags) and
     ``iterations``; method parameters in attrs. ``initial_guess``: None (seed search around
     zero motion), a uniform ``(u, v)`` around which seeds are searched, or a per-point warm
-    start (a Dataset with u, v[, ux, ...] on this grid, or an array (ny, nx, 6)).
+    start (a Dataset with u, v[, ux, ...] on this grid, or an array (ny, nx, 6)); an array
+    (ny, nx, 2) gives per-point (u, v) centres for the seed search without warm start.
     ``search_px`` is the seed search radius (default max(3 subset, 64) px).
     """
     set_threads(threads)

@@ -211,7 +211,9 @@ class Correlator:
             self._isolated.append(rest)
         if self._isolated:  # re-check every self-seeded point against the final OK set
             self._check_isolated(np.concatenate(self._isolated), out)
-        self._check_neighbours(out)
+        for _ in range(3):  # flagging a wrong point can isolate the wrong point it seeded
+            if not self._check_neighbours(out):
+                break
         return out
 
     def _check_neighbours(self, out):
@@ -224,9 +226,13 @@ class Correlator:
         has = (nb >= 0)
         nbok = has & ok[np.where(has, nb, 0)]
         cnt = nbok.sum(axis=1)
+        alone = np.flatnonzero(ok & (cnt == 0) & self.inside)
+        n_before = np.count_nonzero(st == icgn.OK)
+        if alone.size:
+            self._check_isolated(alone, out)
         cand = np.flatnonzero(ok & (cnt >= 1))
         if cand.size == 0:
-            return
+            return n_before != np.count_nonzero(st == icgn.OK)
         lim = max(self.subset / 2.0, 3.0)
         bad = []
         for comp in (0, 3):
@@ -236,6 +242,7 @@ class Correlator:
         bad = cand[bad[0] | bad[1]]
         st[bad] = Status.DIVERGED
         p[bad] = np.nan
+        return n_before != np.count_nonzero(st == icgn.OK)
 
     def _initial(self, initial_guess) -> np.ndarray:
         """Per-point prior: (n, 6) warm start, or (n, 2) (u, v) centres for the seed search."""

@@ -10,14 +10,20 @@ at midspan) and moment against curvature from DIC (EI = dM/dkappa directly).
    ``window_mm``, the prototype's 3 mm) starting at a sample between the contact point and
    the middle of the branch; the window of maximum slope brackets the linear region (a seating
    toe is concave up, softening is concave down, both lower a window's slope).
-2. Tangent refinement: a straight line over a window estimates the tangent at the window
-   centre, so on a softening curve it is biased low (the design's prototype: a few %). The
-   window is refitted with a quadratic in (x - x_j) and the linear coefficient, the tangent
-   at the window start, is EI_i. If the quadratic is significantly concave up (t > 2, toe
-   left inside the window) the window start moves on by w/4 and is refitted (at most 8 times).
-   Windows with fewer than ``min_points_quadratic`` samples (sparse DIC frames) keep the
-   straight-line slope (documented in ``method_i``).
-3. Toe compensation (ASTM D790 style): the corrected origin x0 is where the tangent line at
+2. Toe: if the window's quadratic is significantly concave up (t > 2: seating toe left in
+   the window) its start moves on by w/4 (at most 8 times).
+3. Stable tangent at the window start x_s (``_stable_tangent``): a straight line over a
+   window estimates the tangent at its centre, so on a softening curve it is biased low
+   (the prototype's few %). The width shrinks by sqrt(2) while the window's quadratic term
+   is significant (|t| > CURVATURE_T = 2, an F-test on curvature), then grows by sqrt(2)
+   while it stays insignificant (up to 4 w): the widest window the data show no curvature
+   over, whose straight-line slope is EI_i (its bias is below the noise of the test). Only
+   if even the narrowest window is curved (noise-free data) is the quadratic tangent at
+   x_s used. ``method_i`` says which; ``diagnostics`` has the width and the t value.
+   Measured (``vppdic bench stiffness``, 4 beams x 4 seeds, 10 Hz): sharp-onset logs at
+   0.02 N noise 0.08% mean / 0.18% worst error (sliding 3 mm max slope: 0.28 / 0.74%);
+   curved-from-the-start logs 1.1 / 1.7% (max slope: 7.1 / 11.6%).
+4. Toe compensation (ASTM D790 style): the corrected origin x0 is where the tangent line at
    the window start reaches zero load; ``origin_mm`` reports it (it includes any zero-load
    approach gap). x0 fixes the plastic window; the slopes do not depend on it.
 
@@ -48,6 +54,9 @@ from vppdic.mechanics.loadlog import loading_branch
 from vppdic.status import Status
 
 log = logging.getLogger(__name__)
+
+#: |t| of a window's quadratic term above which the window counts as curved (step 3).
+CURVATURE_T = 2.0
 
 
 @dataclass(frozen=True)
@@ -102,13 +111,51 @@ def _window_slopes(x, y, starts, width, min_points):
     return slope, ends
 
 
-def _narrow(x, y, s0, window, min_points, first, z=3.0):
-    """Shrink the tangent window at x[s0] while the curve is not quadratic over it.
+def _curvature_t(x, y, s0, e):
+    *_r, c2, v2 = _polyfit(x[s0:e], y[s0:e], 2, x[s0])
+    return float(c2[2] / np.sqrt(v2[2, 2])) if v2[2, 2] > 0 else 0.0
 
-    Over [x_s, x_s + w] a cubic is fitted; while its cubic coefficient is significant
-    (|t| > z) the width is divided by sqrt(2) (the quadratic tangent's bias scales as w^2).
-    Starting wide and narrowing only on evidence keeps the noise of the estimate low.
+
+def _stable_tangent(x, y, s0, window, x_limit, min_points, min_points_quadratic):
+    """Tangent at x[s0]: the widest straight window the data show no curvature over.
+
+    From w = ``window``: while the quadratic term of the window is significant
+    (|t| > CURVATURE_T) the width shrinks by sqrt(2); once it is not, the width grows by
+    sqrt(2) steps while it stays insignificant (up to 4 windows or ``x_limit``) and the
+    straight-line slope is the tangent (its bias is then below the noise of the curvature
+    test). If even the narrowest window (``min_points`` + 2 samples) is curved (noise-free
+    data), the tangent at x[s0] of a quadratic over the original window, narrowed while a
+    cubic term is significant, is used instead; with fewer than ``min_points_quadratic``
+    samples in the original window (sparse DIC frames), the straight slope of the narrowest.
+    Returns ``(k, se, y0, n, width, method, t)``.
     """
+    xs = x[s0]
+
+    def end(w):
+        return int(np.searchsorted(x, xs + w, side="right"))
+
+    w = window
+    t = _curvature_t(x, y, s0, end(w)) if end(w) - s0 >= min_points + 2 else 0.0
+    while abs(t) > CURVATURE_T and end(w / np.sqrt(2.0)) - s0 >= min_points + 2:
+        w /= np.sqrt(2.0)
+        t = _curvature_t(x, y, s0, end(w))
+    if abs(t) <= CURVATURE_T or end(window) - s0 < min_points_quadratic:
+        if abs(t) <= CURVATURE_T:
+            while (w * np.sqrt(2.0) <= 4.0 * window + 1e-12 and xs + w * np.sqrt(2.0) <= x_limit
+                   and abs(_curvature_t(x, y, s0, end(w * np.sqrt(2.0)))) <= CURVATURE_T):
+                w *= np.sqrt(2.0)
+            method = "straight-line slope of the widest uncurved window at the steepest start"
+        else:
+            method = "straight-line slope of the narrowest window (sparse data, still curved)"
+        k, se, y0, n, _c, _v = _polyfit(x[s0:end(w)], y[s0:end(w)], 1, xs)
+        return k, se, y0, n, float(w), method, t
+    k, se, y0, n, _c, _v = _polyfit(x[s0:end(window)], y[s0:end(window)], 2, xs)
+    k, se, y0, n, w = _narrow(x, y, s0, window, min_points_quadratic, (k, se, y0, n))
+    return k, se, y0, n, w, "quadratic tangent at the start of the steepest window", t
+
+
+def _narrow(x, y, s0, window, min_points, first, z=3.0):
+    """Shrink the quadratic-tangent window at x[s0] while a cubic term is significant."""
     xs = x[s0]
     w, best = window, (window,) + tuple(first)
     while True:
@@ -117,8 +164,6 @@ def _narrow(x, y, s0, window, min_points, first, z=3.0):
             break
         *_r, coef, cov = _polyfit(x[s0:e], y[s0:e], 3, xs)
         if abs(coef[3]) <= z * np.sqrt(cov[3, 3]):
-            k, se, y0, n, _c, _v = _polyfit(x[s0:e], y[s0:e], 2, xs)
-            best = (w, k, se, y0, n)
             break
         w /= np.sqrt(2.0)
         e = int(np.searchsorted(x, xs + w, side="right"))
@@ -156,11 +201,10 @@ def fit_two_regions(x, y, *, window: float, contact: int = 0, plastic_fraction: 
     j = int(np.nanargmax(slopes))
     s0, e0 = int(starts[j]), int(ends[j])
     diag = {"steepest_window_slope": float(slopes[j]), "toe_shifts": 0}
-    if e0 - s0 >= min_points_quadratic:
-        method = "quadratic tangent at the start of the steepest window"
+    if e0 - s0 >= min_points_quadratic:  # toe left in the window: move on while concave up
         for _ in range(8):
-            xs, xw, yw = x[s0], x[s0:e0], y[s0:e0]
-            k, se, y0, n, coef, cov = _polyfit(xw, yw, 2, xs)
+            xs = x[s0]
+            *_r, coef, cov = _polyfit(x[s0:e0], y[s0:e0], 2, xs)
             if not (coef[2] > 2 * np.sqrt(cov[2, 2])):
                 break
             s0 = int(np.searchsorted(x, xs + 0.25 * window))
@@ -168,25 +212,11 @@ def fit_two_regions(x, y, *, window: float, contact: int = 0, plastic_fraction: 
             diag["toe_shifts"] += 1
             if e0 - s0 < min_points_quadratic:
                 break
-        k, se, y0, n, w_used = _narrow(x, y, s0, window, min_points_quadratic, (k, se, y0, n))
-        diag["window_used"] = w_used
-    else:
-        method = "straight-line slope of the steepest window, narrowed while curved"
-        xs = x[s0]
-        w = window
-        while True:  # shrink by sqrt(2) while a quadratic term is significant (|t| > 3)
-            e0 = int(np.searchsorted(x, xs + w, side="right"))
-            if e0 - s0 < min_points + 2:
-                break
-            *_r, c2, v2 = _polyfit(x[s0:e0], y[s0:e0], 2, xs)
-            e_next = int(np.searchsorted(x, xs + w / np.sqrt(2.0), side="right"))
-            if abs(c2[2]) <= 3.0 * np.sqrt(v2[2, 2]) or e_next - s0 < min_points:
-                break
-            w /= np.sqrt(2.0)
-        diag["window_used"] = float(w)
-        k, se, y0, n, coef, cov = _polyfit(x[s0:e0], y[s0:e0], 1, xs)
-    if "window_used" in diag:
-        e0 = int(np.searchsorted(x, x[s0] + diag["window_used"], side="right"))
+    k, se, y0, n, w_used, method, t = _stable_tangent(x, y, s0, window, half, min_points,
+                                                       min_points_quadratic)
+    diag["window_used"], diag["curvature_t"] = w_used, t
+    xs = x[s0]
+    e0 = int(np.searchsorted(x, xs + w_used, side="right"))
     window_i = (float(x[s0]), float(x[min(e0, x.size) - 1]))
     origin = float(xs - y0 / k) if k > 0 else float(x[contact])
     diag["n_i"] = n
@@ -324,7 +354,7 @@ def fit_moment_curvature(moment_Nmm, curvature_per_mm, *, displacement_mm=None,
     window = window_fraction * float(kk[-1] - kk[0])
     fit = fit_two_regions(kk, mm, window=window, contact=contact, plastic_fraction=plastic_fraction,
                           max_plastic_ratio=max_plastic_ratio, min_points=3,
-                          min_points_quadratic=np.iinfo(np.int64).max)
+                          min_points_quadratic=10**9)
     diag = dict(fit.diagnostics, n_frames=int(kk.size), window_units="1/mm")
     return StiffnessResult(fit.slope_i, fit.slope_p, fit.slope_i_se, fit.slope_p_se, fit.window_i,
                            fit.window_p, fit.origin, fit.status_i, fit.status_p, "curvature",

@@ -1,0 +1,73 @@
+"""``vppdic bench stiffness``: EI_i / EI_p error of the fits on exact synthetic logs (design 5.5).
+
+Logs from :func:`vppdic.mechanics.reference_logs.synthetic_log` (10 Hz, 10 mm/min to 90 mm,
+5 s hold, 30 mm unloading) for four beams with Table II initial stiffness and two onset
+shapes: "sharp" (logistic width M_s/12, a linear start like Fig. 3) and "broad" (M_s/6,
+curved from the start). Per load-cell noise level the mean and worst |error| over seeds of
+
+* baseline: the maximum straight-line slope over sliding 3 mm windows (design 7 prototype),
+* EI_i: :func:`vppdic.mechanics.fit_flexural_stiffness` (quadratic tangent, narrowed window),
+* EI_p: against the exact tangent at the centre of the plastic window (our EI_p definition),
+
+and the fit time as a ratio to the baseline scan alone, timed in the same process.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from vppdic.mechanics import fit_flexural_stiffness
+from vppdic.mechanics.fourpoint import ei_from_load_point_slope
+from vppdic.mechanics.loadlog import loading_branch
+from vppdic.mechanics.reference_logs import SmoothOnsetSoftening, exact_tangent_ei, synthetic_log
+from vppdic.mechanics.stiffness import _window_slopes
+
+L, LS, A = 480.0, 240.0, 120.0
+BEAMS = ((16e5, 2.4e5, 600.0), (32e5, 3.6e5, 1100.0), (48e5, 5.0e5, 1500.0), (68e5, 6.5e5, 1700.0))
+
+
+def _baseline(d, p):
+    br = loading_branch(d, p)
+    x, y = br.displacement_mm, br.load_N
+    starts = np.arange(br.contact, x.size)
+    starts = starts[x[starts] <= x[br.contact] + 0.5 * (x[-1] - x[br.contact])]
+    s, _ = _window_slopes(x, y, starts, 3.0, 10)
+    return float(ei_from_load_point_slope(np.nanmax(s), L, A))
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(prog="vppdic bench stiffness", description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=5, help="noise realisations per case")
+    ap.add_argument("--noise", type=float, nargs="+", default=[0.01, 0.02, 0.05],
+                    help="load-cell noise std [N]")
+    args = ap.parse_args()
+    print(f"{'shape':>6} {'noise N':>7} | {'baseline EI_i err %':>19} | {'EI_i err % mean/max':>20}"
+          f" | {'EI_p err % mean/max':>20} | {'se_i %':>6} | fit/baseline time")
+    for shape, div in (("sharp", 12.0), ("broad", 6.0)):
+        for noise in args.noise:
+            eb, ei, ep, sei, tr = [], [], [], [], []
+            for ei0, ep0, ms in BEAMS:
+                law = SmoothOnsetSoftening(ei0, ep0, ms, ms / div)
+                for seed in range(args.seeds):
+                    _t, d, p, _ = synthetic_log(law, noise_N=noise, seed=seed)
+                    t0 = time.perf_counter()
+                    base = _baseline(d, p)
+                    t1 = time.perf_counter()
+                    r = fit_flexural_stiffness(d, p, support_span_mm=L, load_span_mm=LS)
+                    t2 = time.perf_counter()
+                    ex_p = exact_tangent_ei(law, 0.5 * sum(r.window_p_mm), L, A)
+                    eb.append(abs(base / ei0 - 1))
+                    ei.append(abs(r.EI_i_Nmm2 / ei0 - 1))
+                    ep.append(abs(r.EI_p_Nmm2 / ex_p - 1))
+                    sei.append(r.EI_i_se_Nmm2 / ei0)
+                    tr.append((t2 - t1) / (t1 - t0))
+            pct = lambda v: f"{100 * np.mean(v):6.2f} /{100 * np.max(v):6.2f}"  # noqa: E731
+            print(f"{shape:>6} {noise:7.2f} | {pct(eb):>19} | {pct(ei):>20} | {pct(ep):>20} | "
+                  f"{100 * np.mean(sei):6.2f} | {np.median(tr):.1f}x")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -1,6 +1,4 @@
 """JC-p fibre-section beam (solver A)."""
-import time
-
 import numpy as np
 import pytest
 
@@ -76,3 +74,13 @@ def test_bad_inputs_raise():
         jcp.load_displacement([1.0], E_MPa=0.0, vacuum_kPa=91, **GEOM)
     with pytest.raises(ValueError, match="solver"):
         jcp.load_displacement([1.0], E_MPa=E91, vacuum_kPa=91, solver="abaqus", **GEOM)
+
+
+def test_compiled_and_numpy_engines_agree():
+    law = jcp.UniaxialLaw.at(52, 5.0)
+    k = fibre.curvature_grid(8e-3, law, 40.0, 60)
+    a = fibre.moment_curvature(k, law, width_mm=120, height_mm=40, n_fibres=64, engine="numpy")
+    b = fibre.moment_curvature(k, law, width_mm=120, height_mm=40, n_fibres=64)
+    np.testing.assert_allclose(b["moment_Nmm"], a["moment_Nmm"], rtol=1e-10)
+    np.testing.assert_allclose(b["stress_MPa"], a["stress_MPa"], rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(b["neutral_axis_mm"][1:], a["neutral_axis_mm"][1:], rtol=1e-8)

@@ -216,6 +216,7 @@ class StrainConfig(Section):
     band_mm: float = 20.0  #: width along x of the midspan band averaged into profiles
     flat_sigma: float = 3.0  #: |slope| below this many std of the fitted slope -> flat profile
     min_slope_per_mm: float = 2.5e-6  #: |slope| [1/mm] below this is flat whatever the noise
+    mask_edge_subsets: bool = True  #: drop DIC points whose subset crosses the beam face edge
 
     def check(self) -> None:
         self._require(self.window_points >= 3 and self.window_points % 2 == 1, "window_points",

@@ -113,3 +113,30 @@ def test_cli_commands_match_stage(stage_files, tmp_path):
     with xr.open_dataset(tmp_path / "p.nc", engine="h5netcdf") as again:
         np.testing.assert_array_equal(again.curvature_per_mm.values, pr.curvature_per_mm.values)
     assert main(["strain", str(tmp / "dic.nc"), str(tmp_path / "x.nc"), "--window", "8"]) == 2
+
+
+def test_edge_subsets_crossing_the_face_are_masked():
+    """Rows whose 25 px subsets reach past +-h/2 see the background: corrupt them and check
+    that they are masked (exact kinematics back) and that without the mask they would bias."""
+    from vppdic.stages.strain import compute_profiles, mask_off_face
+    from vppdic.strain import face_rows, strain_field
+    dic, ox, oy = beam_sequence(kappa=KAPPA[:3], y_na=YNA[:3], eyy=EYY[:3], p=P, margin_mm=0.2)
+    rows = face_rows(dic.y.values, subset_px=25, pixel_size_mm=P, origin_y_px=oy, height_mm=H)
+    Y = -(dic.y.values - oy) * P
+    np.testing.assert_array_equal(rows, np.abs(Y) + 12 * P <= H / 2 + 1e-9)
+    assert 0 < (~rows).sum() < 6
+    bad = dic.copy(deep=True)
+    bad["v"].values[:, ~rows & (Y > 0), :] += 0.3  # background drag on the top straddlers
+    masked = mask_off_face(bad, height_mm=H, pixel_size_mm=P, origin_y_px=oy)
+    assert (masked.status.values[:, ~rows, :] == Status.MASKED).all()
+    assert np.isnan(masked.v.values[:, ~rows, :]).all()
+    truth = -EYY[:3] * H
+    for flag, ok in ((True, True), (False, False)):
+        cfg = StrainConfig(mask_edge_subsets=flag)
+        src = masked if flag else bad
+        out = compute_profiles(strain_field(src), bad, height_mm=H, pixel_size_mm=P,
+                               origin_x_px=ox, origin_y_px=oy, config=cfg)
+        err = np.abs(out.thinning_edges_mm.values - truth).max()
+        assert (err < 1e-9) if ok else (err > 1e-2)
+        if ok:
+            np.testing.assert_allclose(out.neutral_axis_mm.values[1:], YNA[1:3], atol=1e-8)

@@ -23,7 +23,7 @@ def _config(args) -> StrainConfig:
 def _run_strain(args) -> int:
     from vppdic.stages.strain import run_strain
 
-    print(run_strain(args.dic_nc, args.out_nc, config=_config(args)))
+    print(run_strain(args.dic_nc, args.out_nc, config=_config(args), ingest_nc=args.ingest))
     return 0
 
 
@@ -43,6 +43,8 @@ def register(sub) -> None:
     p.add_argument("--config", default=None, help="workflow config YAML (its strain section)")
     p.add_argument("--window", type=int, default=0, help="fit window, points per side (odd)")
     p.add_argument("--measure", choices=["small", "green-lagrange"], default=None)
+    p.add_argument("--ingest", default=None, help="results/ingest/<test>.nc: mask DIC points "
+                                                  "whose subset crosses the beam face edge")
     p.set_defaults(func=_run_strain)
 
     q = sub.add_parser("profiles", help="midspan profiles, neutral axis, curvature, thinning, "

@@ -20,9 +20,10 @@ from vppdic.io import write_dataset
 from vppdic.mechanics.fourpoint import moment_constant_region, shear_span_mm
 from vppdic.status import Status, flag_attrs
 from vppdic.strain import profiles as pr
-from vppdic.strain.extensometer import GaugeLine, default_lines, line_strain, relative_error
+from vppdic.strain.extensometer import (GaugeLine, clip_to_grid, default_lines, line_strain,
+                                        relative_error)
 from vppdic.strain.field import strain_field
-from vppdic.strain.frames import to_specimen_frame
+from vppdic.strain.frames import face_rows, to_specimen_frame
 
 log = logging.getLogger(__name__)
 
@@ -34,10 +35,46 @@ def _as_sequence(ds: xr.Dataset) -> xr.Dataset:
     return ds if "frame" in ds[key].dims else ds.expand_dims(frame=[0])
 
 
-def run_strain(dic_nc, out_nc, *, config: StrainConfig) -> Path:
-    """Strain field of every DIC frame (local affine fit, :func:`strain_field`)."""
+def mask_off_face(dic: xr.Dataset, *, height_mm: float, pixel_size_mm: float,
+                  origin_y_px: float) -> xr.Dataset:
+    """Flag MASKED (and NaN) the DIC points whose subset crosses the beam face edges
+    (:func:`vppdic.strain.frames.face_rows`); needs the ``subset_px`` attr."""
+    subset = dic.attrs.get("subset_px")
+    if subset is None:
+        log.warning("DIC result has no subset_px attr: edge subsets are not masked")
+        return dic
+    rows = face_rows(dic.y.values, subset_px=float(subset), pixel_size_mm=pixel_size_mm,
+                     origin_y_px=origin_y_px, height_mm=height_mm)
+    if rows.all():
+        return dic
+    off = xr.DataArray(~rows, dims=("y",), coords={"y": dic.y})
+    out = dic.copy()
+    out["u"] = dic.u.where(~off)
+    out["v"] = dic.v.where(~off)
+    status = dic["status"] if "status" in dic else xr.zeros_like(dic.u, dtype=np.uint8)
+    out["status"] = xr.where(off & (status == Status.OK), np.uint8(Status.MASKED),
+                             status).astype(np.uint8).transpose(*dic.u.dims)
+    out["status"].attrs = flag_attrs()
+    out.attrs["edge_rows_masked"] = int((~rows).sum())
+    return out
+
+
+def run_strain(dic_nc, out_nc, *, config: StrainConfig, ingest_nc=None) -> Path:
+    """Strain field of every DIC frame (local affine fit, :func:`strain_field`).
+
+    With ``ingest_nc`` (manifest height and origin) and ``config.mask_edge_subsets``, DIC
+    points whose subset crosses the beam face edge are masked first (:func:`mask_off_face`).
+    """
     with xr.open_dataset(dic_nc, engine="h5netcdf") as src:
         dic = _as_sequence(src.load())
+    inputs = [dic_nc]
+    if ingest_nc is not None and config.mask_edge_subsets:
+        with xr.open_dataset(ingest_nc, engine="h5netcdf") as g:
+            a = dict(g.attrs)
+        dic = mask_off_face(dic, height_mm=float(a["height_mm"]),
+                            pixel_size_mm=float(a["pixel_size_mm"]),
+                            origin_y_px=float(a["origin_y_px"]))
+        inputs.append(ingest_nc)
     log.info("strain of %s: %s points x %d frames", dic_nc, dic.sizes["y"] * dic.sizes["x"],
              dic.sizes["frame"])
     out = strain_field(dic, window=config.window_points, measure=config.measure,
@@ -45,10 +82,10 @@ def run_strain(dic_nc, out_nc, *, config: StrainConfig) -> Path:
     if "frame_time_s" in dic:
         out["frame_time_s"] = dic["frame_time_s"]
         out["frame_time_s"].attrs.setdefault("units", units.SECOND)
-    for key in ("test_id", "step_px", "shape_function"):
+    for key in ("test_id", "step_px", "shape_function", "edge_rows_masked"):
         if key in dic.attrs:
             out.attrs.setdefault(key, dic.attrs[key])
-    return write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=[dic_nc])
+    return write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=inputs)
 
 
 def _gauge_lines(manifest: dict, height_mm: float) -> list[GaugeLine]:
@@ -78,13 +115,18 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
                      config: StrainConfig, lines: list[GaugeLine] | None = None) -> xr.Dataset:
     """Profiles, neutral axis, curvature, fibre strains, thinning and virtual extensometers.
 
-    No I/O. ``strain``/``dic`` on ``(frame, y, x)``. See :mod:`vppdic.strain.profiles` for
+    No I/O. ``strain``/``dic`` on ``(frame, y, x)``. With ``config.mask_edge_subsets`` the DIC
+    points whose subset crosses the beam face edge are not used (as in :func:`run_strain`
+    given the ingest file). See :mod:`vppdic.strain.profiles` for
     definitions; profile rows are sorted by height (bottom first). The profile fit places each
     row at its band-mean window-centroid height (exact for edge rows with half windows).
     """
     conv = dict(pixel_size_mm=pixel_size_mm, origin_x_px=origin_x_px, origin_y_px=origin_y_px)
     sp = to_specimen_frame(_as_sequence(strain), **conv)
     dic = _as_sequence(dic)
+    if config.mask_edge_subsets:
+        dic = mask_off_face(dic, height_mm=height_mm, pixel_size_mm=pixel_size_mm,
+                            origin_y_px=origin_y_px)
     if "status" in dic:
         dic = dic.assign(u=dic.u.where(dic.status == Status.OK),
                          v=dic.v.where(dic.status == Status.OK))
@@ -143,6 +185,12 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
         coords={"frame": frames, "height": ("height", Y, {
             "units": units.MILLIMETRE, "long_name": "specimen Y up from mid-height"})})
     lines = lines if lines is not None else default_lines(height_mm)
+    clipped = [clip_to_grid(g, dsp.x.values) for g in lines]
+    for g, c in zip(lines, clipped):
+        if c != g:
+            log.warning("gauge line %s shortened to X in [%.2f, %.2f] mm to fit the DIC grid",
+                        g.name, c.x_from_mm, c.x_to_mm)
+    lines = clipped
     gs = np.stack([line_strain(g, dsp.u.values, dsp.v.values, dsp.x.values, dsp.y.values)
                    for g in lines], axis=1) if lines else np.zeros((frames.size, 0))
     out = out.assign_coords(
@@ -150,9 +198,9 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
         gauge_y_mm=("gauge", [g.y_mm for g in lines], {"units": units.MILLIMETRE,
                                                         "long_name": "gauge line height"}),
         gauge_x_from_mm=("gauge", [g.x_from_mm for g in lines], {"units": units.MILLIMETRE,
-                                                                 "long_name": "gauge start X"}),
+                                                                 "long_name": "gauge start X (clipped to the DIC grid)"}),
         gauge_x_to_mm=("gauge", [g.x_to_mm for g in lines], {"units": units.MILLIMETRE,
-                                                             "long_name": "gauge end X"}))
+                                                             "long_name": "gauge end X (clipped to the DIC grid)"}))
     out["gauge_strain"] = xr.DataArray(gs, dims=("frame", "gauge"), attrs={
         "units": units.DIMENSIONLESS,
         "long_name": "virtual extensometer engineering strain (L - L0)/L0 from the DIC"})

@@ -7,7 +7,8 @@
 """
 from vppdic.strain.field import grid_step, strain_field
 from vppdic.strain.fit import displacement_gradients, strain_from_gradients, vsg_px
-from vppdic.strain.frames import pixel_to_specimen, specimen_to_pixel, to_specimen_frame
+from vppdic.strain.frames import (face_rows, pixel_to_specimen, specimen_to_pixel,
+                                  to_specimen_frame)
 
-__all__ = ["displacement_gradients", "grid_step", "pixel_to_specimen", "specimen_to_pixel",
+__all__ = ["displacement_gradients", "face_rows", "grid_step", "pixel_to_specimen", "specimen_to_pixel",
            "strain_field", "strain_from_gradients", "to_specimen_frame", "vsg_px"]

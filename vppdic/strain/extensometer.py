@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["GaugeLine", "default_lines", "interpolate_displacement", "line_strain",
-           "relative_error"]
+__all__ = ["GaugeLine", "clip_to_grid", "default_lines", "interpolate_displacement",
+           "line_strain", "relative_error"]
 
 
 @dataclass(frozen=True)
@@ -40,6 +40,22 @@ def default_lines(height_mm: float, *, half_length_mm: float = 40.0,
     return [GaugeLine("top", y, -half_length_mm, half_length_mm),
             GaugeLine("middle", 0.0, -half_length_mm, half_length_mm),
             GaugeLine("bottom", -y, -half_length_mm, half_length_mm)]
+
+
+def clip_to_grid(line: GaugeLine, x_mm: np.ndarray) -> GaugeLine:
+    """The line shortened symmetrically about its centre so that both ends lie inside the
+    grid's X extent (a video-gauge line may be longer than the DIC window; in the constant-
+    moment region the strain of the shorter line measures the same quantity). Unchanged when
+    it fits; ValueError when its centre is outside the grid."""
+    lo, hi = float(np.min(x_mm)), float(np.max(x_mm))
+    c = 0.5 * (line.x_from_mm + line.x_to_mm)
+    if not lo < c < hi:
+        raise ValueError(f"gauge line {line.name!r}: centre X = {c} mm is outside the DIC grid "
+                         f"[{lo}, {hi}] mm; check the manifest video_gauge lines")
+    half = min(0.5 * abs(line.x_to_mm - line.x_from_mm), c - lo, hi - c)
+    if half >= 0.5 * abs(line.x_to_mm - line.x_from_mm):
+        return line
+    return GaugeLine(line.name, line.y_mm, c - half, c + half, line.column)
 
 
 def interpolate_displacement(field: np.ndarray, x_grid: np.ndarray, y_grid: np.ndarray,

@@ -20,7 +20,7 @@ import xarray as xr
 
 from vppdic import units
 
-__all__ = ["pixel_to_specimen", "specimen_to_pixel", "to_specimen_frame"]
+__all__ = ["face_rows", "pixel_to_specimen", "specimen_to_pixel", "to_specimen_frame"]
 
 
 def _check(pixel_size_mm: float) -> None:
@@ -94,3 +94,15 @@ def to_specimen_frame(ds: xr.Dataset, *, pixel_size_mm: float, origin_x_px: floa
     out.attrs.update({"frame": "specimen", "pixel_size_mm": float(pixel_size_mm),
                       "origin_x_px": float(origin_x_px), "origin_y_px": float(origin_y_px)})
     return out
+
+
+def face_rows(y_px, *, subset_px: float, pixel_size_mm: float, origin_y_px: float,
+              height_mm: float) -> np.ndarray:
+    """Boolean per grid row: True when a subset centred on that frame-0 row lies wholly on the
+    beam face, i.e. ``|Y| + ((subset - 1)/2) p <= h/2`` (outermost pixel centres) with the edges at Y = +-h/2 about the
+    mid-height origin (manifest ``height_mm``, ``specimen_origin_px``). Subsets that straddle
+    the edge see the background, whose motion biases V at the edge rows (measured: +0.007 mm
+    of apparent thinning on a camera-scale synthetic beam)."""
+    _check(pixel_size_mm)
+    Y = -(np.asarray(y_px, dtype=float) - origin_y_px) * pixel_size_mm
+    return np.abs(Y) + 0.5 * (subset_px - 1) * pixel_size_mm <= 0.5 * height_mm + 1e-9

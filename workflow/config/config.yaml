@@ -32,6 +32,7 @@ strain:
   band_mm: 20.0                # width along the beam of the midspan band averaged into profiles [mm]
   flat_sigma: 3.0              # neutral axis is NaN + FLAT_PROFILE when |slope| < flat_sigma std(slope) [1]
   min_slope_per_mm: 2.5e-6     # ... or when |d(exx)/dY| is below this whatever the noise [1/mm]
+  mask_edge_subsets: true      # drop DIC points whose subset reaches past the beam face (+-height/2) [bool]
 
 stiffness:
   measured_at: load_point      # load_point (crosshead) | midspan: where the log's displacement is

@@ -7,6 +7,7 @@
 rule strain:
     input:
         dic="results/dic/{test}.nc",
+        ingest="results/ingest/{test}.nc",
     output:
         nc="results/strain/{test}.nc",
     params:

@@ -126,6 +126,9 @@ properties:
         type: number
         minimum: 0
         description: Neutral axis undefined when the exx(Y) slope magnitude is below this, whatever the noise [1/mm].
+      mask_edge_subsets:
+        type: boolean
+        description: Exclude DIC points whose subset reaches past the beam face edges (+-height/2 about the specimen origin) from strain and profiles (no unit).
   stiffness:
     type: object
     description: EI_i and EI_p fits (Table II).

@@ -152,3 +152,9 @@ def sinusoid(amplitude: float, period: float) -> Field:
     def f(X, Y):
         return np.zeros_like(X), amplitude * np.sin(2.0 * np.pi * X / period)
     return f
+
+
+def truth_at(ds, field: Field) -> tuple[np.ndarray, np.ndarray]:
+    """Exact displacement (u, v) of a field at the subset centres (coords) of a DIC result."""
+    X, Y = np.meshgrid(np.asarray(ds.x.values, float), np.asarray(ds.y.values, float))
+    return field(X, Y)

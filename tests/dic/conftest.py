@@ -1,0 +1,20 @@
+"""Shared analytic speckle scenes for the DIC tests (rendered once per session)."""
+import numpy as np
+import pytest
+
+from vppdic.dic import testing as T
+
+SHAPE = (160, 200)
+
+
+@pytest.fixture(scope="session")
+def reference():
+    return T.render(SHAPE, seed=3)
+
+
+@pytest.fixture(scope="session")
+def render():
+    def _render(field, **kw):
+        return T.render(SHAPE, field, seed=3, **kw)
+    return _render
+

@@ -1,0 +1,56 @@
+"""DIC stage: ``results/ingest/<test>.nc`` -> ``results/dic/<test>.nc`` (design 3, Table III).
+
+Reads the frame paths, times, ROI and camera attributes of the ingest file, correlates every
+frame to frame 0 (:func:`vppdic.dic.correlate_sequence`) and writes dims (frame, y, x) with
+``u, v`` [px] (plus the affine gradients), ``zncc``, ``status``, ``iterations`` and
+``frame_time_s``, with provenance (input hashes = the frames' sha256 recorded at ingestion).
+"""
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import xarray as xr
+
+from vppdic.config import DicConfig
+from vppdic.io import write_dataset
+
+log = logging.getLogger(__name__)
+
+
+def run_dic(ingest_nc: str | Path, out_nc: str | Path, *, config: DicConfig,
+            threads: int | None = None, frames: tuple[int, int] | None = None) -> Path:
+    """Correlate one test. ``frames=(start, stop)`` writes only those frames (workflow chunks);
+    warm starts restart every ``config.frames_per_chunk`` frames in chunked and unchunked
+    runs alike, so chunks reproduce the unchunked result exactly."""
+    from vppdic.dic import correlate_sequence
+
+    with xr.open_dataset(ingest_nc, engine="h5netcdf") as ing:
+        ing = ing.load()
+    for name in ("frame_path",):
+        if name not in ing:
+            raise ValueError(f"{ingest_nc}: no variable {name!r}; re-run the ingest stage")
+    paths = [str(p) for p in ing["frame_path"].values]
+    times = ing["frame_time_s"].values if "frame_time_s" in ing else None
+    roi = json.loads(ing.attrs["roi_px_json"]) if "roi_px_json" in ing.attrs else None
+    log.info("dic %s: %d frames, roi %s, threads %s", ingest_nc, len(paths), roi, threads)
+    ds = correlate_sequence(
+        paths, reference_update_every=config.reference_update_every,
+        restart_every=config.frames_per_chunk, frames=frames, frame_times_s=times,
+        threads=threads, subset=config.subset_px, step=config.step_px, roi=roi,
+        shape_function=str(config.shape_function), interpolation=str(config.interpolation),
+        presmoothing=str(config.presmoothing), max_iterations=config.max_iterations,
+        convergence_tol=config.convergence_tol, min_zncc=config.min_zncc,
+        min_contrast=config.min_contrast)
+    for key in ("pixel_size_mm", "origin_x_px", "origin_y_px", "test_id"):
+        if key in ing.attrs:
+            ds.attrs[key] = ing.attrs[key]
+    ds.attrs["criterion"] = str(config.criterion)
+    inputs = {}
+    if "frame_sha256" in ing:
+        inputs = {p: str(h) for p, h in zip(paths, ing["frame_sha256"].values)}
+    from vppdic.io import sha256_file
+
+    inputs[str(ingest_nc)] = sha256_file(ingest_nc)
+    return write_dataset(ds, out_nc, config={"dic": config.to_dict()}, inputs=inputs)

@@ -34,10 +34,11 @@ def test_line_strain_of_homogeneous_stretch_and_rotation():
 
 
 def test_clip_and_defaults():
-    x = np.linspace(-35, 35, 50)
+    x = np.linspace(-35, 35, 71)  # 1 mm steps
     line = GaugeLine("top", 15.0, -40.0, 40.0, "Top strain")
     c = clip_to_grid(line, x)
-    assert (c.x_from_mm, c.x_to_mm, c.column) == (-35.0, 35.0, "Top strain")
+    assert (c.x_from_mm, c.x_to_mm, c.column) == (-33.0, 33.0, "Top strain")
+    assert clip_to_grid(line, x, margin_points=0).x_to_mm == 35.0
     assert clip_to_grid(GaugeLine("a", 0, -10, 10), x) == GaugeLine("a", 0, -10, 10)
     with pytest.raises(ValueError, match="outside the DIC grid"):
         clip_to_grid(GaugeLine("far", 0, 50, 60), x)

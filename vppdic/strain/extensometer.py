@@ -42,12 +42,15 @@ def default_lines(height_mm: float, *, half_length_mm: float = 40.0,
             GaugeLine("bottom", -y, -half_length_mm, half_length_mm)]
 
 
-def clip_to_grid(line: GaugeLine, x_mm: np.ndarray) -> GaugeLine:
+def clip_to_grid(line: GaugeLine, x_mm: np.ndarray, *, margin_points: int = 2) -> GaugeLine:
     """The line shortened symmetrically about its centre so that both ends lie inside the
-    grid's X extent (a video-gauge line may be longer than the DIC window; in the constant-
-    moment region the strain of the shorter line measures the same quantity). Unchanged when
-    it fits; ValueError when its centre is outside the grid."""
-    lo, hi = float(np.min(x_mm)), float(np.max(x_mm))
+    grid's X extent less ``margin_points`` grid steps (the outermost columns are the first to
+    leave the image as the beam moves). A video-gauge line may be longer than the DIC window;
+    in the constant-moment region the strain of the shorter line measures the same quantity.
+    Unchanged when it fits; ValueError when its centre is outside the grid."""
+    x = np.sort(np.asarray(x_mm, float))
+    m = min(margin_points, (x.size - 2) // 2) if x.size > 2 else 0
+    lo, hi = float(x[m]), float(x[-1 - m])
     c = 0.5 * (line.x_from_mm + line.x_to_mm)
     if not lo < c < hi:
         raise ValueError(f"gauge line {line.name!r}: centre X = {c} mm is outside the DIC grid "

@@ -138,3 +138,14 @@ def test_scene_truth_in_pixels_follows_the_specimen_field():
     np.testing.assert_allclose(u, um / ps, atol=1e-12)
     np.testing.assert_allclose(v, -vm / ps, atol=1e-12)
     assert np.all(s.truth_displacement(0, x, rows)[1] == 0)  # zero load at frame 0
+
+
+def test_face_mask_covers_the_beam_height_minus_thinning():
+    s = Scene(make(BEAM, effects=[]))
+    m0 = s.face_mask(0)
+    np.testing.assert_allclose(m0.sum(axis=0), 40.0 / s.pixel_size_mm, atol=1e-9)
+    k = s.beam_kinematics(2)
+    col = int(s.origin_x_px)  # the column whose centre is closest to midspan
+    m2 = s.face_mask(2)
+    assert m2[:, col].sum() == pytest.approx((40.0 - k.thinning_mm) / s.pixel_size_mm, abs=0.02)
+    assert m2.min() >= 0 and m2.max() <= 1 + 1e-12

@@ -131,3 +131,35 @@ def render_isotropic_exact(shape, cx, cy, sigma_px, amp) -> np.ndarray:
         py = 0.5 * np.diff(erf((ey - y0) / k)) * np.sqrt(2 * np.pi) * s
         out[r0:r1, c0:c1] += A * np.outer(py, px)
     return out
+
+
+@numba.njit(parallel=True, cache=True)
+def _band_coverage(rows, y_top, y_bot):
+    cols, ss = y_top.shape
+    out = np.zeros((rows, cols))
+    for c in numba.prange(cols):
+        for k in range(ss):
+            a, b = y_top[c, k], y_bot[c, k]
+            if not b > a:
+                continue
+            r0 = max(0, int(math.floor(a + 0.5)))
+            r1 = min(rows - 1, int(math.floor(b + 0.5)))
+            for r in range(r0, r1 + 1):
+                lo = max(a, r - 0.5)
+                hi = min(b, r + 0.5)
+                if hi > lo:
+                    out[r, c] += (hi - lo) / ss
+    return out
+
+
+def band_coverage(shape, x_top, y_top, x_bot, y_bot, *, supersampling: int = 8) -> np.ndarray:
+    """Fraction of each pixel between two image curves (top edge above bottom edge).
+
+    Each curve is given by samples (x, y) with x increasing; per pixel column the coverage is
+    exact along rows and supersampled along columns.
+    """
+    rows, cols = int(shape[0]), int(shape[1])
+    xs = (np.arange(cols)[:, None] - 0.5 + (np.arange(supersampling)[None, :] + 0.5) / supersampling)
+    yt = np.interp(xs.ravel(), x_top, y_top).reshape(xs.shape)
+    yb = np.interp(xs.ravel(), x_bot, y_bot).reshape(xs.shape)
+    return _band_coverage(rows, np.ascontiguousarray(yt), np.ascontiguousarray(yb))

@@ -25,7 +25,7 @@ from vppdic.synth import beam as _beam
 from vppdic.synth import effects as _fx
 from vppdic.synth import fields as _fields
 from vppdic.synth.history import BeamTest
-from vppdic.synth.render import covariance_from_jacobian, render_dots
+from vppdic.synth.render import band_coverage, covariance_from_jacobian, render_dots
 from vppdic.synth.speckle import Dots, make_dots
 
 SCHEMA_PATH = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "scene.schema.yaml"
@@ -234,41 +234,26 @@ class Scene:
         px, py = imap.apply(qx, qy)
         return px, py, *covariance_from_jacobian(dots.sigma, F11, F12, F21, F22)
 
-    def face_mask(self, frame: int, *, supersampling: int = 4) -> np.ndarray:
-        """Fraction of each pixel covered by the beam's side face (1 everywhere if not a beam)."""
+    def face_mask(self, frame: int, *, supersampling: int = 8) -> np.ndarray:
+        """Fraction of each pixel covered by the beam's side face (1 everywhere if not a beam).
+
+        The face edges are the images of the material lines y = +-h/2, sampled every 1/4 px
+        and mapped exactly; coverage is exact along rows, supersampled along columns."""
         if self.kind != "beam":
             return np.ones(self.shape)
-        rows, cols = self.shape
         half = 0.5 * float(self.specimen["height_mm"]) / self.pixel_size_mm
         fld, imap = self.field(frame), self.image_map(frame)
-
-        def inside(px, py):
-            qx, qy = imap.invert(px, py)
-            u, v = fld.displacement(qx, qy)
-            X, Y = qx - u, qy - v
-            for _ in range(20):  # Newton on X + u(X) = q
-                u, v = fld.displacement(X, Y)
-                ux, uy, vx, vy = fld.gradient(X, Y)
-                rx, ry = X + u - qx, Y + v - qy
-                a, b, c, d = 1 + ux, uy, vx, 1 + vy
-                det = a * d - b * c
-                X, Y = X - (d * rx - b * ry) / det, Y - (-c * rx + a * ry) / det
-                if max(np.max(np.abs(rx)), np.max(np.abs(ry))) < 1e-6:
-                    break
-            return half - np.abs(Y - self.origin_y_px)
-
-        yy, xx = np.mgrid[0:rows, 0:cols].astype(float)
-        dist = inside(xx, yy)
-        mask = (dist > 0).astype(float)
-        band = np.abs(dist) < 2.0
-        if band.any():
-            s = supersampling
-            off = (np.arange(s) + 0.5) / s - 0.5
-            ox, oy = np.meshgrid(off, off)
-            bx = xx[band][:, None] + ox.ravel()[None, :]
-            by = yy[band][:, None] + oy.ravel()[None, :]
-            mask[band] = np.mean(inside(bx, by) > 0, axis=1)
-        return mask
+        m = self._motion_margin_px()
+        X = np.arange(-m, self.shape[1] - 1 + m, 0.25)
+        edges = []
+        for Y0 in (self.origin_y_px - half, self.origin_y_px + half):
+            Y = np.full_like(X, Y0)
+            u, v = fld.displacement(X, Y)
+            edges.append(imap.apply(X + u, Y + v))
+        (xt, yt), (xb, yb) = edges
+        if np.any(np.diff(xt) <= 0) or np.any(np.diff(xb) <= 0):
+            raise ValueError("beam edges fold over in the image; reduce the deformation")
+        return band_coverage(self.shape, xt, yt, xb, yb, supersampling=supersampling)
 
     def render_clean(self, frame: int, *, supersampling: int | None = None, dots: Dots | None = None) -> np.ndarray:
         """Noise-free analytic frame in grey levels (float64; no intensity effects)."""

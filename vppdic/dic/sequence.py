@@ -153,10 +153,9 @@ def correlate_sequence(frames_or_paths: Sequence | np.ndarray, *, reference_upda
             out = _frame_to_reference(corr, cur, hist, restart)
         else:
             out = _frame_incremental(corr, base, cur, p0r, st0r, hist, restart)
-        if reference_update_every == 0:
-            hist = ([out[0]] + hist)[:2]
-        else:
-            hist = ([out[4]] + hist)[:2]
+        if restart:  # history starts again at a restart (chunks see the same history)
+            hist = []
+        hist = ([out[0] if reference_update_every == 0 else out[4]] + hist)[:2]
         results[k] = out[:4]
         if reference_update_every and (k - r_index) == reference_update_every:
             p0r = out[0].copy()

@@ -1,0 +1,81 @@
+"""Sequences (warm starts, incremental reference, exact chunks) and the DIC stage contract."""
+import json
+
+import cv2
+import numpy as np
+import pytest
+import xarray as xr
+
+from vppdic.config import DicConfig
+from vppdic.dic import correlate_sequence
+from vppdic.dic import testing as T
+from vppdic.status import Status
+
+SHAPE = (150, 220)
+
+
+def field(k):
+    return T.affine(2.5 * k, 1e-3 * k, 0.0, -1.5 * k, 0.0, -5e-4 * k, 110.0, 75.0)
+
+
+@pytest.fixture(scope="module")
+def frames():
+    return np.stack([T.render(SHAPE, field(k) if k else None, seed=4) for k in range(6)])
+
+
+def _max_err(ds):
+    out = []
+    for k in range(ds.sizes["frame"]):
+        ut, vt = T.truth_at(ds, field(int(ds.frame[k])))
+        e = np.hypot(ds.u[k].values - ut, ds.v[k].values - vt)
+        out.append(np.nanmax(e))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("every", [0, 2])
+def test_sequence_accuracy(frames, every):
+    ds = correlate_sequence(frames, step=10, reference_update_every=every, progress=False)
+    assert ds.u.dims == ("frame", "y", "x") and ds.sizes["frame"] == 6
+    assert np.all(ds.u[0].values[ds.status[0].values == Status.OK] == 0.0)
+    assert np.all(_max_err(ds) < 0.003)
+    interior = (ds.status.values == Status.OK).sum(axis=(1, 2))
+    assert interior.min() > 0.6 * ds.status[0].size
+    ok = ds.status.values == Status.OK
+    assert np.all(np.isnan(ds.u.values[~ok])) and np.all(np.isfinite(ds.u.values[ok]))
+
+
+def test_chunks_identical_to_unchunked(frames):
+    full = correlate_sequence(frames, step=10, restart_every=3, progress=False)
+    part = correlate_sequence(frames, step=10, restart_every=3, frames=(3, 6), progress=False)
+    assert list(part.frame.values) == [3, 4, 5]
+    for name in ("u", "v", "ux", "zncc", "status"):
+        assert np.array_equal(part[name].values, full[name].values[3:], equal_nan=True), name
+
+
+def test_stage_writes_contract(frames, tmp_path):
+    paths = []
+    for k, f in enumerate(frames):
+        p = tmp_path / f"f{k:02d}.tif"
+        cv2.imwrite(str(p), np.round(f * 65535).astype(np.uint16))
+        paths.append(str(p))
+    ing = xr.Dataset({"frame_path": ("frame", np.array(paths, dtype=object)),
+                      "frame_time_s": ("frame", np.arange(6.0), {"units": "s"}),
+                      "frame_sha256": ("frame", np.array(["x"] * 6, dtype=object))},
+                     attrs={"roi_px_json": json.dumps({"x_min_px": 20, "x_max_px": 200,
+                                                       "y_min_px": 20, "y_max_px": 130}),
+                            "pixel_size_mm": 0.051, "origin_x_px": 110.0, "origin_y_px": 75.0})
+    ing_nc = tmp_path / "ingest.nc"
+    ing.to_netcdf(ing_nc, engine="h5netcdf", invalid_netcdf=True)
+    from vppdic.stages.dic import run_dic
+
+    out = run_dic(ing_nc, tmp_path / "dic.nc", config=DicConfig.from_mapping({"step_px": 12}),
+                  threads=1)
+    ds = xr.open_dataset(out, engine="h5netcdf")
+    for key in ("subset_px", "step_px", "shape_function", "interpolation", "presmoothing",
+                "criterion", "reference_update_every", "pixel_size_mm", "origin_x_px",
+                "origin_y_px"):
+        assert key in ds.attrs, key
+    assert ds.u.dims == ("frame", "y", "x") and ds.status.dtype == np.uint8
+    assert ds.frame_time_s.attrs["units"] == "s" and ds.u.attrs["units"] == "px"
+    assert np.all(_max_err(ds) < 0.01)
+    ds.close()

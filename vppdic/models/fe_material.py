@@ -24,6 +24,8 @@ import numpy as np
 
 _P = np.array([[2.0, -1.0, 0.0], [-1.0, 2.0, 0.0], [0.0, 0.0, 6.0]]) / 3.0
 _R2 = np.sqrt(2.0)
+_E = np.array([[1.0, 1.0, 0.0], [-1.0, 1.0, 0.0], [0.0, 0.0, _R2]]) / _R2  # eigenvectors of C, P
+_EIG = np.einsum("ki,kj->kij", _E, _E)
 
 
 def elastic_matrix(E: float, nu: float) -> np.ndarray:
@@ -88,10 +90,11 @@ def return_map(strain, eps_p, ebar, A, B, n, E: float, nu: float, *,
         lo[active] = np.where(neg, dg[active], lo[active])
         hi[active] = np.where(neg, hi[active], dg[active])
         new = dg[active] - G / dG
-        bad = ~((new > lo[active]) & (new < hi[active]))
+        bad = ~((new >= lo[active]) & (new <= hi[active]))
         new = np.where(bad, 0.5 * (lo[active] + hi[active]), new)
-        conv = (np.abs(new - dg[active]) <= tol * (new + 1e-300)) | (
+        conv = (G == 0.0) | (np.abs(new - dg[active]) <= tol * (new + 1e-300)) | (
             hi[active] - lo[active] <= tol * hi[active])
+        new = np.where(G == 0.0, dg[active], new)
         dg[active] = new
         active = active[~conv]
         if active.size == 0:
@@ -105,8 +108,11 @@ def return_map(strain, eps_p, ebar, A, B, n, E: float, nu: float, *,
     ep[i] = eps_p[i] + dg[:, None] * Psig
     eb[i] = ebn + (2.0 / 3.0) * dg * q
     # consistent tangent
-    Cinv = np.linalg.inv(C)
-    Xi = np.linalg.inv(Cinv[None] + dg[:, None, None] * _P[None])
+    # Xi = [C^-1 + dg P]^-1 = sum_k e_k e_k^T / (cinv_k + dg p_k) in the common eigenbasis
+    cinv = np.array([(1 - nu) / E, (1 + nu) / E, 2 * (1 + nu) / E])
+    pk = np.array([1.0 / 3.0, 1.0, 2.0])
+    lam = 1.0 / (cinv[None] + dg[:, None] * pk[None])  # (m, 3)
+    Xi = np.einsum("mk,kij->mij", lam, _EIG)
     v = np.einsum("mij,mj->mi", Xi, Psig)
     H = Bi * ni * eb[i] ** (ni - 1.0)
     sPs = np.einsum("mi,mi->m", sig, Psig)

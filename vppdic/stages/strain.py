@@ -185,7 +185,7 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
         coords={"frame": frames, "height": ("height", Y, {
             "units": units.MILLIMETRE, "long_name": "specimen Y up from mid-height"})})
     lines = lines if lines is not None else default_lines(height_mm)
-    clipped = [clip_to_grid(g, dsp.x.values) for g in lines]
+    clipped = [_clip_line(g, dsp) for g in lines]
     for g, c in zip(lines, clipped):
         if c != g:
             log.warning("gauge line %s shortened to X in [%.2f, %.2f] mm to fit the DIC grid",
@@ -217,6 +217,23 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
                  "linearly (3 rows) to the edges",
     })
     return out
+
+
+def _clip_line(line: GaugeLine, dsp: xr.Dataset) -> GaugeLine:
+    """Clip a gauge line to the columns valid in every frame on the rows around its height
+    (less one grid step), so the tracked end points stay inside the measured field."""
+    y = dsp.y.values
+    j = int(np.argmin(np.abs(y - line.y_mm)))
+    rows = [r for r in (j - 1, j, j + 1) if 0 <= r < y.size]
+    ok = np.isfinite(dsp.v.values[:, rows, :]).all(axis=(0, 1))
+    ok &= np.isfinite(dsp.u.values[:, rows, :]).all(axis=(0, 1))
+    if ok.sum() < 4:
+        return line
+    x = dsp.x.values[ok]
+    c = 0.5 * (line.x_from_mm + line.x_to_mm)
+    if not x.min() < c < x.max():
+        return line
+    return clip_to_grid(line, x, margin_points=1)
 
 
 def _frame_log(ingest: xr.Dataset, frames: np.ndarray, name: str) -> np.ndarray:

@@ -140,3 +140,12 @@ def test_edge_subsets_crossing_the_face_are_masked():
         assert (err < 1e-9) if ok else (err > 1e-2)
         if ok:
             np.testing.assert_allclose(out.neutral_axis_mm.values[1:], YNA[1:3], atol=1e-8)
+
+
+def test_chunked_strain_equals_one_pass(stage_files, tmp_path):
+    tmp, s, _ = stage_files
+    run_strain(tmp / "dic.nc", tmp_path / "chunked.nc", config=StrainConfig(), frames_per_chunk=2)
+    with xr.open_dataset(tmp_path / "chunked.nc", engine="h5netcdf") as c:
+        for name in ("exx", "eyy", "exy", "valid", "status"):
+            np.testing.assert_array_equal(c[name].values, s[name].values)
+        assert c.attrs["vsg_px"] == s.attrs["vsg_px"]

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+from tqdm import tqdm
 
 from vppdic import units
 from vppdic.config import StrainConfig
@@ -59,32 +60,51 @@ def mask_off_face(dic: xr.Dataset, *, height_mm: float, pixel_size_mm: float,
     return out
 
 
-def run_strain(dic_nc, out_nc, *, config: StrainConfig, ingest_nc=None) -> Path:
+def run_strain(dic_nc, out_nc, *, config: StrainConfig, ingest_nc=None,
+               frames_per_chunk: int = 16) -> Path:
     """Strain field of every DIC frame (local affine fit, :func:`strain_field`).
 
     With ``ingest_nc`` (manifest height and origin) and ``config.mask_edge_subsets``, DIC
     points whose subset crosses the beam face edge are masked first (:func:`mask_off_face`).
+    Frames are read and processed ``frames_per_chunk`` at a time, so memory stays bounded on
+    long camera-scale sequences.
     """
-    with xr.open_dataset(dic_nc, engine="h5netcdf") as src:
-        dic = _as_sequence(src.load())
+    face = None
     inputs = [dic_nc]
     if ingest_nc is not None and config.mask_edge_subsets:
         with xr.open_dataset(ingest_nc, engine="h5netcdf") as g:
             a = dict(g.attrs)
-        dic = mask_off_face(dic, height_mm=float(a["height_mm"]),
-                            pixel_size_mm=float(a["pixel_size_mm"]),
-                            origin_y_px=float(a["origin_y_px"]))
+        face = dict(height_mm=float(a["height_mm"]), pixel_size_mm=float(a["pixel_size_mm"]),
+                    origin_y_px=float(a["origin_y_px"]))
         inputs.append(ingest_nc)
-    log.info("strain of %s: %s points x %d frames", dic_nc, dic.sizes["y"] * dic.sizes["x"],
-             dic.sizes["frame"])
-    out = strain_field(dic, window=config.window_points, measure=config.measure,
-                       min_valid_fraction=config.min_valid_fraction)
-    if "frame_time_s" in dic:
-        out["frame_time_s"] = dic["frame_time_s"]
-        out["frame_time_s"].attrs.setdefault("units", units.SECOND)
-    for key in ("test_id", "step_px", "shape_function", "edge_rows_masked"):
-        if key in dic.attrs:
-            out.attrs.setdefault(key, dic.attrs[key])
+    parts, attrs = [], {}
+    with xr.open_dataset(dic_nc, engine="h5netcdf") as src:
+        src = _as_sequence(src)
+        n = src.sizes["frame"]
+        log.info("strain of %s: %s points x %d frames", dic_nc, src.sizes["y"] * src.sizes["x"], n)
+        keep = [k for k in ("u", "v", "status") if k in src]
+        for start in tqdm(range(0, n, frames_per_chunk), desc="strain", unit="chunk",
+                          disable=None):
+            dic = src[keep].isel(frame=slice(start, start + frames_per_chunk)).load()
+            dic.attrs = dict(src.attrs)
+            if face is not None:
+                dic = mask_off_face(dic, **face)
+            part = strain_field(dic, window=config.window_points, measure=config.measure,
+                                min_valid_fraction=config.min_valid_fraction)
+            part["valid"] = part["valid"].astype(np.int16)
+            for name in ("centroid_dx", "centroid_dy"):
+                part[name] = part[name].astype(np.float32)
+            parts.append(part)
+            attrs = dict(part.attrs, **{k: dic.attrs[k] for k in ("edge_rows_masked",)
+                                        if k in dic.attrs})
+        out = xr.concat(parts, dim="frame") if len(parts) > 1 else parts[0]
+        out.attrs = attrs
+        if "frame_time_s" in src:
+            out["frame_time_s"] = src["frame_time_s"].load()
+            out["frame_time_s"].attrs.setdefault("units", units.SECOND)
+        for key in ("test_id", "step_px", "shape_function"):
+            if key in src.attrs:
+                out.attrs.setdefault(key, src.attrs[key])
     return write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=inputs)
 
 

@@ -130,3 +130,23 @@ def test_zero_vacuum_midspan_is_zero_not_nan():
     assert np.all(m["stress_MPa"] == 0) and np.all(m["load_N"] == 0)
     P = jcp.load_displacement([0.0, 30.0], E_MPa=E91, vacuum_kPa=0.0, solver="fe", **GEOM)
     np.testing.assert_array_equal(P, 0.0)
+
+
+def test_fe_single_huge_step_is_cut_and_matches_stepped_solution():
+    from vppdic.models import fe
+    law = jcp.UniaxialLaw.at(91, E91)
+    one = fe.solve([20.0], law, mesh_mm=8.0, n_steps=1, max_iter=6, **GEOM)
+    many = fe.solve([20.0], law, mesh_mm=8.0, n_steps=8, **GEOM)
+    assert one["cuts"] >= 1  # the 20 mm step could not converge in 6 iterations as one step
+    assert one["load_N"][0] == pytest.approx(many["load_N"][0], rel=0.01)
+    for r in (one, many):  # worst accepted Newton residual is stored and small
+        assert r["worst_residual_N"] <= 1e-8 * 2 * r["load_N"][0] + 1e-12
+
+
+def test_fe_tension_compression_switch_with_prestress_offset():
+    # prestress: I1 = sxx + syy - 3p, so nearly all points start on the compression branch
+    from vppdic.models import fe
+    law = jcp.UniaxialLaw.at(91, E91, prestress=True)
+    r = fe.solve([5.0], law, mesh_mm=8.0, n_steps=3, **GEOM)
+    base = fe.solve([5.0], jcp.UniaxialLaw.at(91, E91), mesh_mm=8.0, n_steps=3, **GEOM)
+    assert np.isfinite(r["load_N"]).all() and r["load_N"][0] > base["load_N"][0]

@@ -26,6 +26,7 @@ import time
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.interpolate import PchipInterpolator
 
 from vppdic.mechanics.fourpoint import shear_span_mm
 from vppdic.models.fe_material import elastic_matrix, return_map
@@ -167,7 +168,7 @@ class _Model:
 
 def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_span_mm,
           load_span_mm, mesh_mm=3.0, length_mm=580.0, poisson_ratio=0.3, roller="node",
-          patch_mm=6.0, n_steps=20, branch_passes=1, rtol=1e-8, max_iter=25,
+          patch_mm=6.0, n_steps=30, branch_passes=1, rtol=1e-8, max_iter=25,
           elastic_only=False, midspan=False) -> dict:
     """Displacement-controlled four-point bending; loads [N] at the requested displacements.
 
@@ -193,10 +194,15 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     U = np.zeros(mesh.ndof)
     sign = branch_sign(np.zeros(m) + law.i1_offset_MPa)
     dmax = float(d_req.max(initial=0.0))
-    targets = np.unique(np.concatenate([d_req[d_req > 0], np.linspace(0, dmax, n_steps + 1)[1:]]))
+    # graded steps (the response is most nonlinear just after first yield); requested points are
+    # added as exact targets when they are few, else read from a monotone cubic (PCHIP) of the
+    # computed curve (measured on the fibre curve: < 0.2 % with 30 graded steps)
+    grid = dmax * np.linspace(0.0, 1.0, n_steps + 1)[1:] ** 2
+    exact = d_req.size <= n_steps
+    targets = np.unique(np.concatenate([d_req[d_req > 0], grid]) if exact else grid)
     loads = {0.0: 0.0}
     snaps = {}
-    d_now, nominal = 0.0, dmax / n_steps if dmax > 0 else 1.0
+    d_now, nominal = 0.0, 2.0 * dmax / n_steps if dmax > 0 else 1.0
     stats = dict(steps=0, iterations=0, cuts=0, worst_residual_N=0.0, branch_mismatch=0)
     f, K, _, _ = model.evaluate(U, state, sign)
     ti = 0
@@ -237,7 +243,9 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
             ti += 1
         step = min(nominal, step * 2.0)
     dk = np.array(sorted(loads))
-    out = {"load_N": np.interp(d_req, dk, [loads[k] for k in dk]), "n_dof": mesh.ndof,
+    pk = np.array([loads[k] for k in dk])
+    P_req = np.interp(d_req, dk, pk) if exact or dk.size < 3 else PchipInterpolator(dk, pk)(d_req)
+    out = {"load_N": P_req, "n_dof": mesh.ndof,
            "time_s": time.perf_counter() - t0, **stats}
     if midspan:
         out["midspan"] = _midspan(model, d_req, snaps, out["load_N"])

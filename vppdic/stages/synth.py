@@ -184,6 +184,8 @@ def render_scene(scene_path: str | os.PathLike, out_dir: str | os.PathLike, *, t
         for f in tqdm(range(scene.n_frames), desc=f"synth {scene.name}", unit="frame", disable=None):
             img = scene.to_camera(scene.render_frame(f))
             tifffile.imwrite(tmp / "images" / f"frame_{f:04d}.tif", img)
+            if (f + 1) % max(1, scene.n_frames // 10) == 0:
+                log.info("%s: frame %d/%d rendered", scene.name, f + 1, scene.n_frames)
         (tmp / "load.csv").write_text(_load_log(scene, rng), encoding="utf-8")
         (tmp / "pressure.csv").write_text(_pressure_log(scene, rng), encoding="utf-8")
         vg = None

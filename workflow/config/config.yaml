@@ -5,7 +5,7 @@
 campaign:
   raw_dir: raw                 # root of lab data: raw/<campaign>/<test_id>/manifest.yaml ...
   campaigns: ["*"]             # campaign folder globs under raw_dir ("*" = every campaign)
-  synthetic_scenes: []         # scenes (workflow/scenes/<name>.yaml) rendered and processed as tests
+  synthetic_scenes: [demo-S50-23kPa, demo-S50-52kPa, demo-S50-75kPa, demo-S50-91kPa]  # scenes (workflow/scenes/<name>.yaml) rendered and processed as tests
 
 ingest:
   hash_workers: 2              # threads hashing the image files with sha256 [threads]

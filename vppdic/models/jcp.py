@@ -269,8 +269,11 @@ def load_displacement(displacement_mm, *, width_mm, height_mm, support_span_mm, 
     ``solver="fibre"`` (default): plane-section fibre beam (:mod:`vppdic.models.fibre`);
     ``"fe"``: 2D plane-stress Q4 model of the side plane (:mod:`vppdic.models.fe`), point
     supports/loads on nodes, element size ``mesh_mm``. ``prestress`` models the vacuum as a
-    hydrostatic prestress (branch by I1 including -3p). Zero vacuum: the grains are unjammed
-    and carry nothing, load 0.
+    hydrostatic prestress (branch by I1 including -3p; the bottom fibres then switch to the
+    tension radius once their load-induced stress exceeds 3p and the section softens: loads
+    past that peak are NaN with a logged warning). Zero vacuum: the grains are unjammed and
+    carry nothing, load 0 (exactly; any vacuum > 0 uses Table V as it stands). The result has
+    the shape of ``displacement_mm``.
     """
     d = np.asarray(displacement_mm, float)
     if np.any(~np.isfinite(d)) or np.any(d < 0):
@@ -292,7 +295,7 @@ def load_displacement(displacement_mm, *, width_mm, height_mm, support_span_mm, 
                        support_span_mm=support_span_mm, load_span_mm=load_span_mm,
                        mesh_mm=mesh_mm, length_mm=length_mm,
                        poisson_ratio=load_card().poisson_ratio)
-        return res["load_N"]
+        return np.asarray(res["load_N"]).reshape(d.shape)
     raise ValueError(f"solver must be 'fibre' or 'fe', got {solver!r}")
 
 

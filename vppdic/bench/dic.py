@@ -1,0 +1,205 @@
+"""DIC benchmark: ``python -m vppdic.bench dic [--quick]``.
+
+Prints, per case, vector RMS / max error [px], mean bias per component [px], gradient
+(strain) RMS error, points solved and points/s, for vppdic and, in the same run, a naive
+``cv2.matchTemplate`` + parabola baseline (integer search, 3-point parabola per axis). With
+noise the Cramer-Rao bound of the random error is printed: per subset and component
+var >= 2 sigma^2 / sum(f_x^2) (both images noisy), vector RMS over the points. Peers (al-dic,
+sun-dic, mudic) run only from their own venvs ``/work/peers/<name>/bin/python``; else skipped.
+Speed: 2448 x 768 frame, step 8 (~28,000 points), threads=2, whole call (seeds included);
+ratios vs the baseline are the robust figures on a shared machine.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from vppdic.dic import correlate, interp
+from vppdic.dic import testing as T
+from vppdic.dic.guess import match
+from vppdic.status import Status
+
+H = 12
+SAMPLE3 = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "dic-challenge" / "Sample3"
+
+
+def baseline(ref, cur, xs, ys, search=16, guess=(0.0, 0.0)):
+    """Naive per-point matchTemplate (TM_CCOEFF_NORMED) + parabola sub-pixel."""
+    r32, c32 = ref.astype(np.float32), cur.astype(np.float32)
+    u = np.full((ys.size, xs.size), np.nan)
+    v = np.full_like(u, np.nan)
+    for j, y in enumerate(ys):
+        for i, x in enumerate(xs):
+            u[j, i], v[j, i], _ = match(r32, c32, int(x), int(y), H, guess[0], guess[1], search,
+                                        subpixel=True)
+    return u, v
+
+
+def crb(clean, xs, ys, sigma):
+    c = interp.coefficients(clean, interp.BSPLINE3)
+    gx, gy = interp.node_gradients(c, interp.BSPLINE3)
+    var = [2 * sigma ** 2 * (1 / np.sum(gx[y - H:y + H + 1, x - H:x + H + 1] ** 2)
+                             + 1 / np.sum(gy[y - H:y + H + 1, x - H:x + H + 1] ** 2))
+           for y in ys for x in xs]
+    return float(np.sqrt(np.mean(var)))
+
+
+def stats(u, v, ut, vt):
+    du, dv = u - ut, v - vt
+    e = np.hypot(du, dv)
+    ok = np.isfinite(e)
+    return {"rms": float(np.sqrt(np.mean(e[ok] ** 2))) if ok.any() else np.nan,
+            "max": float(np.max(e[ok])) if ok.any() else np.nan,
+            "bias_u": float(np.mean(du[ok])) if ok.any() else np.nan,
+            "bias_v": float(np.mean(dv[ok])) if ok.any() else np.nan,
+            "rand": float(np.sqrt(np.var(du[ok]) + np.var(dv[ok]))) if ok.any() else np.nan,
+            "solved": int(ok.sum()), "n": int(e.size)}
+
+
+def line(name, method, s, dt, extra=""):
+    print(f"{name:<28} {method:<9} rms {s['rms']:.5f} max {s['max']:.5f} bias "
+          f"({s['bias_u']:+.5f},{s['bias_v']:+.5f}) rand {s['rand']:.5f} solved "
+          f"{s['solved']}/{s['n']} {s['n'] / dt:9.0f} pts/s {extra}", flush=True)
+
+
+def run_case(name, ref, cur, field, *, clean=None, sigma=0.0, roi=None, grad=None, search=16,
+             do_baseline=True, threads=2, step=8):
+    t = time.perf_counter()
+    ds = correlate(ref, cur, roi=roi, threads=threads, step=step)
+    dt = time.perf_counter() - t
+    ut, vt = T.truth_at(ds, field)
+    ok = ds.status.values == Status.OK
+    s = stats(np.where(ok, ds.u.values, np.nan), np.where(ok, ds.v.values, np.nan), ut, vt)
+    extra = ""
+    if grad is not None:
+        err = np.concatenate([(ds[k].values - g)[ok] for k, g in zip(("ux", "uy", "vx", "vy"),
+                                                                      grad)])
+        extra += f"grad rms {np.sqrt(np.mean(err ** 2)):.2e} "
+    if sigma:
+        b = crb(clean, ds.x.values, ds.y.values, sigma)
+        extra += f"CRB {b:.5f} rand/CRB {s['rand'] / b:.3f}"
+    line(name, "vppdic", s, dt, extra)
+    if do_baseline:
+        t = time.perf_counter()
+        u, v = baseline(ref, cur, ds.x.values, ds.y.values, search=search)
+        bdt = time.perf_counter() - t
+        line(name, "baseline", stats(u, v, ut, vt), bdt, f"speed ratio vppdic/baseline "
+             f"{bdt / dt:.2f}")
+    return ds, dt
+
+
+def sinusoid_sweep(threads):
+    print("sinusoid sweep v = 0.5 sin(2 pi x / P): amplitude transfer (fitted / true)")
+    shape = (160, 1024)
+    ref = T.render(shape, seed=21)
+    for period in (30, 50, 75, 100, 150, 200, 300):
+        f = T.sinusoid(0.5, period)
+        ds = correlate(ref, T.render(shape, f, seed=21), threads=threads,
+                       roi={"x_min_px": 20, "x_max_px": 1003, "y_min_px": 20, "y_max_px": 139})
+        ok = ds.status.values == Status.OK
+        X = np.broadcast_to(ds.x.values[None, :].astype(float), ok.shape)
+        basis = np.sin(2 * np.pi * X / period)
+        amp = np.sum(ds.v.values[ok] * basis[ok]) / np.sum(basis[ok] ** 2)
+        print(f"  period {period:4d} px  transfer {amp / 0.5:.4f}  solved {ok.sum()}/{ok.size}")
+
+
+def sample3(threads, do_baseline):
+    if not SAMPLE3.is_dir():
+        print(f"Sample 3: skipped (not found at {SAMPLE3})")
+        return
+    ref = cv2.imread(str(SAMPLE3 / "Sample3 Reference.tif"), cv2.IMREAD_UNCHANGED)
+    roi = {"x_min_px": 30, "x_max_px": 481, "y_min_px": 30, "y_max_px": 481}
+    for path in sorted(SAMPLE3.glob("Sample3-0* X* Y*.tif")):
+        sx, sy = map(float, re.search(r"X([\d.]+) Y([\d.]+)", path.name).groups())
+        cur = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+        run_case(f"Sample3 X{sx:.2f} Y{sy:.2f}", ref, cur, T.translation(sx, sy), roi=roi,
+                 do_baseline=do_baseline and sx in (0.5,), threads=threads)
+
+
+def compile_time():
+    """First call in a fresh process with an empty numba cache, then with the cache."""
+    code = ("import time;t=time.perf_counter();import numpy as np;from vppdic.dic import "
+            "correlate, testing as T;r=T.render((96,96));t1=time.perf_counter();"
+            "correlate(r,r,threads=1);print(time.perf_counter()-t1)")
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d)
+        cold = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                              text=True)
+        warm = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                              text=True)
+    print(f"numba first call: {float(cold.stdout.strip().splitlines()[-1]):.1f} s compile "
+          f"(empty cache), {float(warm.stdout.strip().splitlines()[-1]):.2f} s with cache=True")
+
+
+def peers():
+    for name in ("al-dic", "sun-dic", "mudic"):
+        py = Path("/work/peers") / name / "bin" / "python"
+        print(f"peer {name}: " + ("found but no driver written yet" if py.exists()
+                                  else "skipped: not installed"))
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(prog="python -m vppdic.bench dic")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--quick", action="store_true", help="skip the slow baseline runs")
+    args = ap.parse_args()
+    th, do_b = args.threads, not args.quick
+    print(f"machine: {os.cpu_count()} cpus; threads={th}; subset 25, step 8, affine, bspline3, "
+          "gaussian5")
+    compile_time()
+    shape = (256, 512)
+    roi = {"x_min_px": 30, "x_max_px": 481, "y_min_px": 30, "y_max_px": 225}
+    clean = T.render(shape, seed=1)
+    f = T.translation(0.37, -0.61)
+    run_case("translation noise-free", clean, T.render(shape, f, seed=1), f, roi=roi,
+             do_baseline=do_b, threads=th)
+    for sigma in (0.007, 0.01):
+        ref = T.render(shape, seed=1, noise=sigma, noise_seed=5)
+        cur = T.render(shape, f, seed=1, noise=sigma, noise_seed=6)
+        run_case(f"translation noise {sigma:.1%}", ref, cur, f, clean=clean, sigma=sigma,
+                 roi=roi, do_baseline=do_b, threads=th)
+    g = (2e-3, 0.0, 0.0, -1e-3)
+    fs = T.affine(0.3, g[0], g[1], -0.2, g[2], g[3], 256, 128)
+    run_case("homogeneous strain", clean, T.render(shape, fs, seed=1), fs, roi=roi, grad=g,
+             do_baseline=do_b, threads=th)
+    big = (768, 2448)
+    roi_b = {"x_min_px": 24, "x_max_px": 2423, "y_min_px": 24, "y_max_px": 743}
+    ref_b = T.render(big, seed=2)
+    for offset in (0.0, 12.0):
+        fb = T.bending(1e-5, 1224, 384, u0=offset, v0=offset)
+        cur_b = T.render(big, fb, seed=2)
+        kappa_grad = None
+        for sigma in (0.0, 0.01):
+            r = ref_b if not sigma else ref_b + np.random.default_rng(7).normal(0, sigma, big)
+            c = cur_b if not sigma else cur_b + np.random.default_rng(8).normal(0, sigma, big)
+            run_case(f"bending off {offset:.0f}px noise {sigma:.0%}", r, c, fb, clean=ref_b,
+                     sigma=sigma, roi=roi_b, grad=kappa_grad, search=24,
+                     do_baseline=do_b and sigma == 0.0, threads=th)
+    print("speed (2448 x 768, bending, whole call, 3 repeats):")
+    fb = T.bending(1e-5, 1224, 384, u0=1.5, v0=3.0)
+    cur_b = T.render(big, fb, seed=2)
+    for threads in (1, th):
+        for _ in range(3):
+            c0, t0 = time.process_time(), time.perf_counter()
+            ds = correlate(ref_b, cur_b, roi=roi_b, threads=threads)
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            print(f"  threads {threads}: {ds.status.size} points in {wall:.3f} s wall "
+                  f"({ds.status.size / wall:.0f} pts/s), cpu {cpu:.3f} s "
+                  f"({ds.status.size / cpu:.0f} pts per cpu-s), load {os.getloadavg()[0]:.1f}")
+    sample3(th, do_b)
+    sinusoid_sweep(th)
+    peers()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

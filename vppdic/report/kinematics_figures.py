@@ -59,8 +59,9 @@ def plot_profiles(profiles: xr.Dataset, path, *, n_levels: int = 5, title: str =
         label = f"frame {int(profiles.frame.values[i])}"
         if np.isfinite(load[i]):
             label += f", P = {load[i]:.1f} N"
-        line, = ax_x.plot(profiles.exx_profile.values[i], h, label=label)
-        ax_y.plot(profiles.eyy_profile.values[i], h, color=line.get_color())
+        hh = profiles.profile_height_mm.values[i] if "profile_height_mm" in profiles else h
+        line, = ax_x.plot(profiles.exx_profile.values[i], hh, label=label)
+        ax_y.plot(profiles.eyy_profile.values[i], hh, color=line.get_color())
         na = profiles.neutral_axis_mm.values[i]
         if np.isfinite(na):
             ax_x.axhline(na, color=line.get_color(), ls=":", lw=0.8)

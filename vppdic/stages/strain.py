@@ -180,6 +180,10 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
          "eyy_profile": pvar(eyy_m, f"band mean of eyy over |X| <= {band / 2} mm"),
          "exx_std": pvar(exx_s, "std of exx over the band"),
          "eyy_std": pvar(eyy_s, "std of eyy over the band"),
+         "profile_height_mm": xr.DataArray(y_eff, dims=("frame", "height"), attrs={
+             "units": units.MILLIMETRE, "long_name": "height the row's band-mean strain belongs "
+             "to (window centroid; differs from height only in the rows within half a window "
+             "of an edge or hole)"}),
          "profile_points": xr.DataArray(n.astype(np.int32), dims=("frame", "height"), attrs={
              "units": units.DIMENSIONLESS, "long_name": "valid strain points per row in the band"}),
          "neutral_axis_mm": fvar(na, units.MILLIMETRE, "neutral-axis height (zero of the linear "

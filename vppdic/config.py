@@ -236,7 +236,7 @@ class StiffnessConfig(Section):
     SECTION: ClassVar[str] = "stiffness"
     measured_at: DeflectionPoint = DeflectionPoint.LOAD_POINT
     window_mm: float = 3.0  #: sliding-window width for the initial slope [mm]
-    plastic_fraction: float = 1 / 3  #: EI_p window: last fraction of the loading branch [1]
+    plastic_fraction: float = 0.5  #: EI_p window: last fraction of the loading branch [1]
     max_plastic_ratio: float = 0.8  #: EI_p NaN + NOT_REACHED if k_p >= this x k_i [1]
     mk_window_fraction: float = 0.08  #: EI_i window of M-kappa as fraction of kappa range [1]
     mk_min_frames: int = 6  #: fewer usable DIC frames -> M-kappa EI NaN + TOO_FEW_POINTS

@@ -5,8 +5,8 @@ from scipy import integrate
 
 from vppdic.mechanics import fit_flexural_stiffness, fit_moment_curvature
 from vppdic.mechanics.fourpoint import ei_from_load_point_slope
-from vppdic.mechanics.reference_logs import (SmoothOnsetSoftening, exact_tangent_ei,
-                                             load_at_deflection, synthetic_log)
+from vppdic.mechanics.reference_logs import (SmoothOnsetSoftening, exact_fitted_ei,
+                                             exact_tangent_ei, load_at_deflection, synthetic_log)
 from vppdic.status import Status
 
 L, LS, A = 480.0, 240.0, 120.0
@@ -16,9 +16,9 @@ LAWS = [SmoothOnsetSoftening(ei, ep, ms, ms / 12) for ei, ep, ms in
 
 
 def exact_plastic_ei(law, res, shift_mm=0.0, measured_at="load_point"):
-    """Our EI_p definition on the exact curve: tangent at the centre of the plastic window."""
-    centre = 0.5 * (res.window_p_mm[0] + res.window_p_mm[1]) - shift_mm
-    return exact_tangent_ei(law, centre, L, A, measured_at=measured_at)
+    """Our EI_p definition on the exact curve: LSQ slope over the plastic window."""
+    lo, hi = (w - shift_mm for w in res.window_p_mm)
+    return exact_fitted_ei(law, lo, hi, L, A, measured_at=measured_at)
 
 
 def test_reference_law_first_moment_matches_quadrature():
@@ -52,6 +52,7 @@ def test_ei_i_within_1pct_and_ei_p_within_3pct_with_hold_and_unloading(law):
         assert 0 < se < 0.01 * ei
     assert res.diagnostics["n_hold"] == 50 and res.diagnostics["n_unload"] > 100
     assert res.window_p_mm[1] == pytest.approx(90.0, abs=0.05)
+    assert res.window_p_mm[0] == pytest.approx(45.0, abs=0.2)
     assert res.window_i_mm[1] - res.window_i_mm[0] <= 3.0 + 1e-9
 
 
@@ -85,9 +86,10 @@ def test_moment_curvature_fit_recovers_section_tangents():
     kappa = law.curvature(m) + rng.normal(0.0, 1e-7, m.size)
     res = fit_moment_curvature(m, kappa)
     assert res.EI_i_Nmm2 == pytest.approx(law.EI_i_Nmm2, rel=0.01)
-    centre_kappa = 0.5 * (res.window_p_mm[0] + res.window_p_mm[1])
-    m_c = np.interp(centre_kappa, law.curvature(m), m)
-    assert res.EI_p_Nmm2 == pytest.approx(1.0 / float(law.compliance(m_c)), rel=0.03)
+    kd = np.linspace(*res.window_p_mm, 2001)  # exact LSQ slope of M(kappa) over the window
+    m_fine = np.linspace(0.0, m[-1], 200001)
+    exact = np.polyfit(kd, np.interp(kd, law.curvature(m_fine), m_fine), 1)[0]
+    assert res.EI_p_Nmm2 == pytest.approx(exact, rel=0.03)
     assert res.diagnostics["window_units"] == "1/mm"
 
 
@@ -100,3 +102,24 @@ def test_bad_arguments_raise_naming_the_parameter():
         fit_flexural_stiffness(d, p, support_span_mm=L, load_span_mm=L)
     with pytest.raises(ValueError, match="same length"):
         fit_flexural_stiffness(d, p[:-1], support_span_mm=L, load_span_mm=LS)
+
+
+TABLE_II = [(16e5, 4.7e5), (32e5, 7.3e5), (48e5, 10.6e5), (68e5, 13.3e5)]
+
+
+@pytest.mark.parametrize("ei_i,ei_p", TABLE_II, ids=[f"{e:.0e}" for e, _ in TABLE_II])
+def test_demo_scene_law_recovers_table_ii_at_demo_noise(ei_i, ei_p):
+    """The synth stage's calibrated law (EI_p = LSQ slope over 45-90 mm by construction) with
+    the demo log: 5 Hz, 0.05 N noise, hold, elastic unloading -> Table II back."""
+    beam = pytest.importorskip("vppdic.synth.beam")
+    history = pytest.importorskip("vppdic.synth.history")
+    geo = beam.FourPoint(L, A)
+    law = beam.calibrate_section_law(ei_i, ei_p, geo, transition_crosshead_mm=10.0, sharpness=0.3)
+    bt = history.BeamTest(law, geo, 40.0, 23.0, 10.0 / 60.0, 90.0, 5.0)
+    st = bt.state(np.arange(0.0, bt.t_end_s, 0.2))
+    for seed in range(3):
+        p = st["load_N"] + np.random.default_rng(seed).normal(0.0, 0.05, st["load_N"].size)
+        res = fit_flexural_stiffness(st["crosshead_mm"], p, support_span_mm=L, load_span_mm=LS)
+        assert res.EI_i_Nmm2 == pytest.approx(ei_i, rel=0.01)
+        assert res.EI_p_Nmm2 == pytest.approx(ei_p, rel=0.03)
+        assert res.window_p_mm[0] == pytest.approx(45.0, abs=0.3)

@@ -6,7 +6,7 @@ import pytest
 
 from vppdic.mechanics import fit_flexural_stiffness, fit_moment_curvature
 from vppdic.mechanics.loadlog import despike, loading_branch
-from vppdic.mechanics.reference_logs import SmoothOnsetSoftening, exact_tangent_ei, synthetic_log
+from vppdic.mechanics.reference_logs import SmoothOnsetSoftening, exact_fitted_ei, synthetic_log
 from vppdic.status import Status
 
 pytestmark = pytest.mark.stability
@@ -46,8 +46,7 @@ def test_hold_and_unloading_are_excluded(clean_log):
         full.diagnostics["n_loading"] == only.diagnostics["n_loading"]
     assert full.EI_i_Nmm2 == pytest.approx(only.EI_i_Nmm2, rel=1e-6)
     assert full.EI_p_Nmm2 == pytest.approx(only.EI_p_Nmm2, rel=2e-3)
-    assert full.EI_p_Nmm2 == pytest.approx(exact_tangent_ei(
-        LAW, 0.5 * sum(full.window_p_mm), L, A), rel=0.03)
+    assert full.EI_p_Nmm2 == pytest.approx(exact_fitted_ei(LAW, *full.window_p_mm, L, A), rel=0.03)
 
 
 def test_spikes_are_removed_and_do_not_move_the_fit(clean_log):
@@ -75,8 +74,8 @@ def test_zero_load_start_and_seating_toe_are_compensated():
     assert res.diagnostics["contact_mm"] > gap
     assert res.EI_i_Nmm2 == pytest.approx(LAW.EI_i_Nmm2, rel=0.015)
     assert res.window_i_mm[0] > gap
-    centre = 0.5 * sum(res.window_p_mm) - gap - toe  # material deflection at the window centre
-    assert res.EI_p_Nmm2 == pytest.approx(exact_tangent_ei(LAW, centre, L, A), rel=0.03)
+    lo, hi = (w - gap - toe for w in res.window_p_mm)  # material deflection of the window
+    assert res.EI_p_Nmm2 == pytest.approx(exact_fitted_ei(LAW, lo, hi, L, A), rel=0.03)
 
 
 def test_wrong_displacement_sign_is_flipped_with_a_warning(clean_log, caplog):

@@ -3,11 +3,12 @@
 Logs from :func:`vppdic.mechanics.reference_logs.synthetic_log` (10 Hz, 10 mm/min to 90 mm,
 5 s hold, 30 mm unloading) for four beams with Table II initial stiffness and two onset
 shapes: "sharp" (logistic width M_s/12, a linear start like Fig. 3) and "broad" (M_s/6,
-curved from the start). Per load-cell noise level the mean and worst |error| over seeds of
+curved from the start), and "demo": the demo scenes' calibrated law (:mod:`vppdic.synth`,
+Table II EI_i and EI_p, 5 Hz log). Per load-cell noise level the mean and worst |error| over seeds of
 
 * baseline: the maximum straight-line slope over sliding 3 mm windows (design 7 prototype),
 * EI_i: :func:`vppdic.mechanics.fit_flexural_stiffness` (quadratic tangent, narrowed window),
-* EI_p: against the exact tangent at the centre of the plastic window (our EI_p definition),
+* EI_p: against the exact LSQ slope over the plastic window (our EI_p definition),
 
 and the fit time as a ratio to the baseline scan alone, timed in the same process.
 """
@@ -21,11 +22,12 @@ import numpy as np
 from vppdic.mechanics import fit_flexural_stiffness
 from vppdic.mechanics.fourpoint import ei_from_load_point_slope
 from vppdic.mechanics.loadlog import loading_branch
-from vppdic.mechanics.reference_logs import SmoothOnsetSoftening, exact_tangent_ei, synthetic_log
+from vppdic.mechanics.reference_logs import SmoothOnsetSoftening, exact_fitted_ei, synthetic_log
 from vppdic.mechanics.stiffness import _window_slopes
 
 L, LS, A = 480.0, 240.0, 120.0
 BEAMS = ((16e5, 2.4e5, 600.0), (32e5, 3.6e5, 1100.0), (48e5, 5.0e5, 1500.0), (68e5, 6.5e5, 1700.0))
+TABLE_II_EI_P = {16e5: 4.7e5, 32e5: 7.3e5, 48e5: 10.6e5, 68e5: 13.3e5}
 
 
 def _baseline(d, p):
@@ -37,6 +39,23 @@ def _baseline(d, p):
     return float(ei_from_load_point_slope(np.nanmax(s), L, A))
 
 
+def _log(shape, ei0, ep0, ms, noise, seed):
+    """(displacement, load, exact-EI_p-of-result) of one synthetic log."""
+    if shape == "demo":  # the demo scenes' calibrated law and log rate (vppdic.synth)
+        from vppdic.synth import beam, history
+
+        geo = beam.FourPoint(L, A)
+        law = beam.calibrate_section_law(ei0, TABLE_II_EI_P[ei0], geo, transition_crosshead_mm=10.0,
+                                         sharpness=0.3)
+        bt = history.BeamTest(law, geo, 40.0, 23.0, 10.0 / 60.0, 90.0, 5.0)
+        st = bt.state(np.arange(0.0, bt.t_end_s, 0.2))
+        p = st["load_N"] + np.random.default_rng(seed).normal(0.0, noise, st["load_N"].size)
+        return st["crosshead_mm"], p, lambda r: geo.fitted_EI(law, *r.window_p_mm)
+    law = SmoothOnsetSoftening(ei0, ep0, ms, ms / (12.0 if shape == "sharp" else 6.0))
+    _t, d, p, _ = synthetic_log(law, noise_N=noise, seed=seed)
+    return d, p, lambda r: exact_fitted_ei(law, *r.window_p_mm, L, A)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(prog="vppdic bench stiffness", description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=5, help="noise realisations per case")
@@ -45,19 +64,18 @@ def main() -> int:
     args = ap.parse_args()
     print(f"{'shape':>6} {'noise N':>7} | {'baseline EI_i err %':>19} | {'EI_i err % mean/max':>20}"
           f" | {'EI_p err % mean/max':>20} | {'se_i %':>6} | fit/baseline time")
-    for shape, div in (("sharp", 12.0), ("broad", 6.0)):
+    for shape in ("sharp", "broad", "demo"):
         for noise in args.noise:
             eb, ei, ep, sei, tr = [], [], [], [], []
             for ei0, ep0, ms in BEAMS:
-                law = SmoothOnsetSoftening(ei0, ep0, ms, ms / div)
                 for seed in range(args.seeds):
-                    _t, d, p, _ = synthetic_log(law, noise_N=noise, seed=seed)
+                    d, p, ex_p_of = _log(shape, ei0, ep0, ms, noise, seed)
                     t0 = time.perf_counter()
                     base = _baseline(d, p)
                     t1 = time.perf_counter()
                     r = fit_flexural_stiffness(d, p, support_span_mm=L, load_span_mm=LS)
                     t2 = time.perf_counter()
-                    ex_p = exact_tangent_ei(law, 0.5 * sum(r.window_p_mm), L, A)
+                    ex_p = ex_p_of(r)
                     eb.append(abs(base / ei0 - 1))
                     ei.append(abs(r.EI_i_Nmm2 / ei0 - 1))
                     ep.append(abs(r.EI_p_Nmm2 / ex_p - 1))

@@ -159,6 +159,16 @@ def exact_tangent_ei(law: SmoothOnsetSoftening, delta_mm: float, support_span_mm
     return float(conv(k, support_span_mm, a_mm))
 
 
+def exact_fitted_ei(law: SmoothOnsetSoftening, from_mm: float, to_mm: float, support_span_mm: float,
+                    a_mm: float, *, measured_at: str = "load_point", n: int = 2001) -> float:
+    """Slope-equivalent EI [N mm^2] of the least-squares line through the exact curve on a
+    uniform deflection grid over [from_mm, to_mm] (the EI_p definition of the fits)."""
+    d = np.linspace(from_mm, to_mm, n)
+    k = np.polyfit(d, load_at_deflection(law, d, support_span_mm, a_mm, measured_at=measured_at), 1)[0]
+    conv = ei_from_load_point_slope if measured_at == "load_point" else ei_from_midspan_slope
+    return float(conv(k, support_span_mm, a_mm))
+
+
 def synthetic_log(law: SmoothOnsetSoftening, *, support_span_mm: float = 480.0, a_mm: float = 120.0,
                   measured_at: str = "load_point", rate_mm_per_s: float = 10.0 / 60.0,
                   sample_rate_Hz: float = 10.0, peak_mm: float = 90.0, gap_mm: float = 0.0,

@@ -27,14 +27,17 @@ at midspan) and moment against curvature from DIC (EI = dM/dkappa directly).
    the window start reaches zero load; ``origin_mm`` reports it (it includes any zero-load
    approach gap). x0 fixes the plastic window; the slopes do not depend on it.
 
-**Plastic stiffness (EI_p), defined as** the tangent slope of the loading branch at the
-centre of its last third (``plastic_fraction``) in toe-corrected displacement,
-[x_end - f (x_end - x0), x_end], estimated by a least-squares cubic over that window
-(the derivative at the window centre is exact up to fourth-order terms). It is the
-slope-equivalent EI Table II reports, *not* the section tangent of the material: the
-sections near the supports still carry small moments and stay stiff. EI_p is NaN with
-``Status.NOT_REACHED`` when the branch is shorter than 3 initial windows or its plastic
-tangent is above ``max_plastic_ratio`` (0.8) of the initial one (the test stopped in the
+**Plastic stiffness (EI_p), defined as** the least-squares straight-line slope of the
+loading branch over its last half (``plastic_fraction`` = 0.5) in toe-corrected
+displacement, [x_end - f (x_end - x0), x_end] (45-90 mm for the 90 mm tests), converted to
+the slope-equivalent EI. This is the definition the synthetic scenes are calibrated with
+(:func:`vppdic.synth.beam.calibrate_section_law`, "fitted over 45-90 mm"), so the demo
+Table II is recovered. It is the equivalent EI Table II reports, *not* the section tangent
+of the material: the sections near the supports still carry small moments and stay stiff.
+The cubic tangent at the window centre and the relative slope change across the window
+are in ``diagnostics`` (``plastic_tangent_at_centre``, ``plastic_slope_change``). EI_p is
+NaN with ``Status.NOT_REACHED`` when the branch is shorter than 3 initial windows or its
+slope is not below ``max_plastic_ratio`` (0.8) x the initial one (the test stopped in the
 linear region).
 
 **Robustness.** Each polynomial fit is followed by one pass that drops residuals beyond
@@ -50,6 +53,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vppdic.mechanics.fourpoint import ei_from_load_point_slope, ei_from_midspan_slope, shear_span_mm
+from vppdic.mechanics.knee import knee_tangent
 from vppdic.mechanics.loadlog import loading_branch
 from vppdic.status import Status
 
@@ -175,9 +179,9 @@ def _narrow(x, y, s0, window, min_points, first, z=3.0):
     return k, se, y0, n, float(w)
 
 
-def fit_two_regions(x, y, *, window: float, contact: int = 0, plastic_fraction: float = 1 / 3,
+def fit_two_regions(x, y, *, window: float, contact: int = 0, plastic_fraction: float = 0.5,
                     max_plastic_ratio: float = 0.8, min_points: int = 4,
-                    min_points_quadratic: int = 15) -> SlopeFit:
+                    min_points_quadratic: int = 15, knee_fraction: float = 0.25) -> SlopeFit:
     """EI_i / EI_p slope fit of a monotonic branch y(x) (module docstring). x increasing."""
     x = np.asarray(x, float)
     y = np.asarray(y, float)
@@ -217,6 +221,15 @@ def fit_two_regions(x, y, *, window: float, contact: int = 0, plastic_fraction: 
     diag["window_used"], diag["curvature_t"] = w_used, t
     xs = x[s0]
     e0 = int(np.searchsorted(x, xs + w_used, side="right"))
+    e3 = int(np.searchsorted(x, xs + window, side="right"))
+    if knee_fraction > 0 and e3 - s0 >= min_points_quadratic:
+        kq, kq_se, *_q = _polyfit(x[s0:e3], y[s0:e3], 2, xs)
+        knee = knee_tangent(x, y, start=s0, fraction=knee_fraction, local_slope=kq, local_se=kq_se)
+        diag["knee_reason"], diag["knee_bin_chi2"] = knee.reason, knee.bin_chi2
+        diag["local_slope"], diag["local_quadratic_slope"] = k, kq
+        if knee.accepted:
+            k, se, method = knee.slope, knee.slope_se, "smooth-bilinear knee model (accepted)"
+            y0 = float(k * (xs - knee.origin))
     window_i = (float(x[s0]), float(x[min(e0, x.size) - 1]))
     origin = float(xs - y0 / k) if k > 0 else float(x[contact])
     diag["n_i"] = n
@@ -238,11 +251,13 @@ def fit_two_regions(x, y, *, window: float, contact: int = 0, plastic_fraction: 
             diag["plastic_reason"] = f"{int(sel.sum())} samples in the plastic window"
         else:
             centre = 0.5 * (lo + x_end)
-            kp, kp_se, _y, npl, coef_p, _c = _polyfit(x[sel], y[sel], 3, centre)
+            kp, kp_se, _y, npl, _cl, _vl = _polyfit(x[sel], y[sel], 1, centre)
             window_p = (float(x[sel][0]), float(x[sel][-1]))
+            tangent, _se3, _y3, _n3, coef_p, _c = _polyfit(x[sel], y[sel], 3, centre)
             half_w = 0.5 * (x_end - lo)
             d_lo = coef_p[1] - 2 * coef_p[2] * half_w + 3 * coef_p[3] * half_w**2
             d_hi = coef_p[1] + 2 * coef_p[2] * half_w + 3 * coef_p[3] * half_w**2
+            diag["plastic_tangent_at_centre"] = float(tangent)
             diag["plastic_slope_change"] = float((d_hi - d_lo) / kp) if kp else np.nan
             diag["n_p"] = npl
             if not (k > 0 and kp < max_plastic_ratio * k):
@@ -275,7 +290,7 @@ class StiffnessResult:
 
 def fit_flexural_stiffness(displacement_mm, load_N, *, support_span_mm: float, load_span_mm: float,
                            measured_at: str = "load_point", window_mm: float = 3.0,
-                           plastic_fraction: float = 1 / 3, max_plastic_ratio: float = 0.8,
+                           plastic_fraction: float = 0.5, max_plastic_ratio: float = 0.8,
                            on_wrong_sign: str = "flip") -> StiffnessResult:
     """EI_i and EI_p from a load-displacement log (Table II; method in the module docstring).
 
@@ -312,7 +327,7 @@ def fit_flexural_stiffness(displacement_mm, load_N, *, support_span_mm: float, l
 
 
 def fit_moment_curvature(moment_Nmm, curvature_per_mm, *, displacement_mm=None,
-                         window_fraction: float = 0.08, plastic_fraction: float = 1 / 3,
+                         window_fraction: float = 0.08, plastic_fraction: float = 0.5,
                          max_plastic_ratio: float = 0.8, min_frames: int = 6) -> StiffnessResult:
     """EI_i and EI_p = dM/dkappa [N mm^2] from the DIC moment-curvature curve (Fig. 4).
 
@@ -354,7 +369,7 @@ def fit_moment_curvature(moment_Nmm, curvature_per_mm, *, displacement_mm=None,
     window = window_fraction * float(kk[-1] - kk[0])
     fit = fit_two_regions(kk, mm, window=window, contact=contact, plastic_fraction=plastic_fraction,
                           max_plastic_ratio=max_plastic_ratio, min_points=3,
-                          min_points_quadratic=10**9)
+                          min_points_quadratic=10**9, knee_fraction=0.0)
     diag = dict(fit.diagnostics, n_frames=int(kk.size), window_units="1/mm")
     return StiffnessResult(fit.slope_i, fit.slope_p, fit.slope_i_se, fit.slope_p_se, fit.window_i,
                            fit.window_p, fit.origin, fit.status_i, fit.status_p, "curvature",

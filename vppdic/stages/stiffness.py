@@ -53,8 +53,8 @@ def result_variables(res: StiffnessResult, src: str) -> dict[str, xr.DataArray]:
         f"EI_i_{src}_Nmm2": _scalar(res.EI_i_Nmm2, "N mm2", f"initial flexural stiffness EI_i ({what})",
                                     method=res.method_i),
         f"EI_p_{src}_Nmm2": _scalar(res.EI_p_Nmm2, "N mm2", f"plastic flexural stiffness EI_p ({what})",
-                                    definition="tangent at the centre of the last plastic_fraction "
-                                               "of the toe-corrected loading branch (cubic LSQ)"),
+                                    definition="least-squares slope over the last plastic_fraction "
+                                               "of the toe-corrected loading branch"),
         f"EI_i_se_{src}_Nmm2": _scalar(res.EI_i_se_Nmm2, "N mm2", f"standard error of EI_i ({what})"),
         f"EI_p_se_{src}_Nmm2": _scalar(res.EI_p_se_Nmm2, "N mm2", f"standard error of EI_p ({what})"),
         f"status_i_{src}": _status(res.status_i, f"status of EI_i ({what})"),

@@ -37,7 +37,7 @@ strain:
 stiffness:
   measured_at: load_point      # load_point (crosshead) | midspan: where the log's displacement is
   window_mm: 3.0               # sliding window for the initial slope EI_i [mm]
-  plastic_fraction: 0.3333333333  # EI_p = tangent at the centre of this last fraction of the loading branch [1]
+  plastic_fraction: 0.5        # EI_p = least-squares slope over this last fraction of the loading branch (45-90 of 90 mm) [1]
   max_plastic_ratio: 0.8       # EI_p is NaN + NOT_REACHED when its slope is >= this x the initial slope [1]
   mk_window_fraction: 0.08     # moment-curvature EI_i window as a fraction of the curvature range [1]
   mk_min_frames: 6             # fewer usable DIC frames give NaN + TOO_FEW_POINTS for the M-kappa EI [frames]

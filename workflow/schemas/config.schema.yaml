@@ -147,7 +147,7 @@ properties:
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
-        description: EI_p is the tangent at the centre of this last fraction of the loading branch [1].
+        description: EI_p is the least-squares slope over this last fraction of the loading branch [1].
       max_plastic_ratio:
         type: number
         exclusiveMinimum: 0

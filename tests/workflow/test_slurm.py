@@ -7,6 +7,7 @@ through SLURM and compares every result file with a `--cores 2` run of the same 
 """
 from __future__ import annotations
 
+import json
 import re
 import shutil
 import subprocess
@@ -118,6 +119,28 @@ def _copy_tree(dest: Path) -> None:
         shutil.copy2(src, dest / rel)
 
 
+def _demo_config(work: Path) -> list[str]:
+    """The demo campaign: the config's own tests, or else every demo scene of the tree."""
+    import yaml
+
+    config = yaml.safe_load((work / "workflow/config/config.yaml").read_text())
+    campaign = dict(config["campaign"])
+    if campaign.get("synthetic_scenes"):
+        return []
+    scenes = sorted(p.stem for p in (work / "workflow/scenes").glob("demo-*.yaml"))
+    if not scenes:
+        pytest.skip("no demo scenes (workflow/scenes/demo-*.yaml) and none in the config")
+    campaign["synthetic_scenes"] = scenes
+    (work / "demo_campaign.yaml").write_text(yaml.safe_dump({"campaign": campaign}))
+    return ["--configfile", "workflow/config/config.yaml", "demo_campaign.yaml"]
+
+
+def _input_hashes(value) -> dict[str, str]:
+    """Input sha256s, less those of result files (they hold their own creation time)."""
+    hashes = json.loads(value)
+    return {k: ("<result file>" if k.startswith("results/") else v) for k, v in hashes.items()}
+
+
 def _h5_content(path: Path) -> dict[str, object]:
     """Every dataset's values and every attribute of a netCDF/HDF5 file, minus provenance time."""
     import h5py
@@ -126,7 +149,9 @@ def _h5_content(path: Path) -> dict[str, object]:
 
     def visit(name, obj):
         for key, val in obj.attrs.items():
-            if key not in PROVENANCE_ONLY:
+            if key == "input_sha256_json":
+                found[f"{name}@{key}"] = json.dumps(_input_hashes(val), sort_keys=True)
+            elif key not in PROVENANCE_ONLY:
                 found[f"{name}@{key}"] = val
         if isinstance(obj, h5py.Dataset):
             found[name] = obj[()]
@@ -153,7 +178,7 @@ def test_demo_campaign_through_slurm_equals_local_run(slurm_cluster, tmp_path):
         pytest.skip(reason)
     work = tmp_path / "repo"
     _copy_tree(work)
-    smk = [sys.executable, "-m", "snakemake"]
+    smk = [sys.executable, "-m", "snakemake", *_demo_config(work)]
     _run([*smk, "--cores", "2"], work, timeout=900)
     (work / "results").rename(work / "results_local")
     _run([*smk, *slurm_snakemake_args()], work, env=slurm_env(slurm_cluster), timeout=900)

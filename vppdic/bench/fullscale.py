@@ -65,7 +65,7 @@ STAGES = (
     Stage("stiffness", "vppdic.stages.stiffness", "run_stiffness", "stiffness_nc", "stiffness"),
     Stage("models", "vppdic.stages.models", "run_models", "models_nc", "models", per_frame=False),
 )
-SYNTH = Stage("synth", "vppdic.stages.synth", "render_scene", "test_dir", "synth", per_frame=False)
+SYNTH = Stage("synth", "vppdic.stages.synth", "render_scene", "test_dir", "synth")
 
 # Names a stage function may use for an input, mapped to the key of the value we hold.
 ALIASES = {
@@ -245,6 +245,20 @@ def load_config(path: Path) -> dict[str, Any]:
     return dict(config)
 
 
+def truncated_scene(scene_path: Path, out_root: Path, n_frames: int) -> Path:
+    """The scene itself, or a copy under ``out_root`` that renders only its first frames."""
+    spec = yaml.safe_load(scene_path.read_text())
+    total = int(spec["camera"]["n_frames"])
+    if n_frames >= total:
+        return scene_path
+    spec["camera"]["n_frames"] = int(n_frames)
+    dest = out_root / "scenes" / f"{scene_path.stem}-first{n_frames}.yaml"
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    dest.write_text(f"# first {n_frames} of {total} frames of {scene_path}\n"
+                    + yaml.safe_dump(spec, sort_keys=False))
+    return dest
+
+
 def render(scene_path: Path, out_root: Path, config: dict[str, Any], threads: int,
            reuse: bool) -> tuple[Path | None, Result]:
     dest = out_root / "synthetic" / scene_path.stem
@@ -252,7 +266,8 @@ def render(scene_path: Path, out_root: Path, config: dict[str, Any], threads: in
         return dest, Result("synth", 0, "reused", message=str(dest))
     values = {"scene_path": str(scene_path), "out": str(dest), "threads": threads,
               "test_dir": str(dest)}
-    res = run_stage(SYNTH, values, config, 0)
+    n_frames = int(yaml.safe_load(scene_path.read_text())["camera"]["n_frames"])
+    res = run_stage(SYNTH, values, config, n_frames)
     if res.status == "ok" and not (dest / "manifest.yaml").is_file():
         res.status, res.message = "failed", f"render_scene wrote no {dest}/manifest.yaml"
     return (dest if res.status == "ok" else None), res
@@ -278,7 +293,7 @@ def run_subset(full: Path, out_root: Path, n_frames: int, config: dict[str, Any]
 def _fmt(res: Result) -> str:
     if res.status != "ok":
         return f"{res.status}: {res.message}"
-    per_frame = next((s.per_frame for s in STAGES if s.name == res.stage), False)
+    per_frame = next((s.per_frame for s in (*STAGES, SYNTH) if s.name == res.stage), False)
     fps = (f"{res.frames / res.seconds:7.2f} frames/s" if per_frame and res.seconds > 0
            else " " * 16)
     return f"{res.seconds:8.2f} s  {fps}  peak {res.peak_rss_mb:7.0f} MB"
@@ -323,6 +338,10 @@ def main(argv: list[str] | None = None) -> int:
                     help="threads for DIC and rendering [CPUs]")
     ap.add_argument("--reuse-render", action="store_true",
                     help="reuse a scene already rendered under OUT/synthetic/")
+    ap.add_argument("--render-frames", type=int, default=None,
+                    help="render only the first N frames of the scene (a beam scene's frames "
+                         "depend on their time only, so they equal the full render's first N); "
+                         "default: all, or max(--frames)+1 when that is fewer")
     ap.add_argument("--test-dir", default=None,
                     help="process this raw-layout test folder (e.g. a lab test) instead of "
                          "rendering the scene")
@@ -344,7 +363,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  synth      MISSING (scene file {scene} does not exist yet)")
         return 1
     else:
-        full, res = render(scene, out_root, config, args.threads, args.reuse_render)
+        need = args.render_frames or max(args.frames) + 1
+        full, res = render(truncated_scene(scene, out_root, need), out_root, config,
+                           args.threads, args.reuse_render)
     print(f"  synth      render           {_fmt(res) if res.status == 'ok' else res.status + ': ' + res.message}")
     if full is None:
         print("  no rendered test folder: the later stages cannot run")

@@ -6,6 +6,7 @@
 #   VPPDIC_SLURM_STATUS_COMMAND  sacct | squeue: job-status source (unset: the plugin's default,
 #                                sacct where installed; use squeue on clusters without accounting)
 #   VPPDIC_SLURM_DIC_THREADS     CPUs per DIC job (default 4; <= the CPUs of one node)
+#   VPPDIC_SLURM_GROUP_PER_TEST  1: run the per-test stages of a test as one job (see below)
 # Units: mem_mb [MB], runtime [min], threads [CPUs]. See docs/cluster.md.
 __use_yte__: true
 __definitions__:
@@ -22,6 +23,22 @@ max-status-checks-per-second: 1
 
 ?if os.environ.get("VPPDIC_SLURM_STATUS_COMMAND"):
   slurm-status-command: ?os.environ["VPPDIC_SLURM_STATUS_COMMAND"]
+
+# Opt-in (VPPDIC_SLURM_GROUP_PER_TEST=1): all per-test stages of one test in ONE SLURM job, which
+# saves a job start (~10 s of Snakemake + imports) per stage; frame chunks (dic_chunk) stay
+# separate jobs. Best when the queue is slow to start jobs or charges per job.
+?if os.environ.get("VPPDIC_SLURM_GROUP_PER_TEST"):
+  groups:
+    synth: pertest
+    ingest: pertest
+    dic: pertest
+    dic_merge: pertest
+    strain: pertest
+    profiles: pertest
+    stiffness: pertest
+    models: pertest
+  group-components:
+    pertest: 1
 
 # One sbatch array per rule for the per-test (and per-chunk) rules; the plugin groups the jobs
 # of one rule that are ready together (needs plugin >= 1.9, checked with 2.8.0).

@@ -87,9 +87,15 @@ def _gauge(scene: Scene, rng) -> tuple[str, dict]:
     return logs.video_gauge_csv(t, strain), {"file": "videogauge.csv", "time_column": "Time (s)", "lines": lines}
 
 
-def truth_dataset(scene: Scene, roi: dict[str, int], *, step_px: int = 8) -> xr.Dataset:
+def truth_dataset(scene: Scene, roi: dict[str, int], *, step_px: int = 8,
+                  max_values: int = 1_000_000) -> xr.Dataset:
     """Exact truth: per-frame beam state, the load-displacement curve with its equivalent
-    tangent EI, and u, v, exx, eyy, exy (image frame) on a grid of frame-0 pixels in the ROI."""
+    tangent EI, and u, v, exx, eyy, exy (image frame) on a grid of frame-0 pixels in the ROI
+    (step doubled until grid points x frames <= ``max_values``; any other point: use
+    :meth:`Scene.truth_displacement`)."""
+    w, h = roi["x_max_px"] - roi["x_min_px"] + 1, roi["y_max_px"] - roi["y_min_px"] + 1
+    while np.ceil(w / step_px) * np.ceil(h / step_px) * scene.n_frames > max_values:
+        step_px *= 2
     gx = np.arange(roi["x_min_px"], roi["x_max_px"] + 1, step_px, dtype=float)
     gy = np.arange(roi["y_min_px"], roi["y_max_px"] + 1, step_px, dtype=float)
     X, Y = np.meshgrid(gx, gy)
@@ -106,7 +112,7 @@ def truth_dataset(scene: Scene, roi: dict[str, int], *, step_px: int = 8) -> xr.
     ds = xr.Dataset({k: (dims, fields[k], {"units": meta[k][0], "long_name": meta[k][1]}) for k in fields},
                     coords={"frame": np.arange(n), "y": ("y", gy, {"units": "px"}), "x": ("x", gx, {"units": "px"})})
     ds["frame_time_s"] = ("frame", scene.frame_times_s, {"units": "s", "long_name": "frame time on the load-log clock"})
-    ds.attrs.update({"scene": scene.name, "deformation_kind": scene.kind, "pixel_size_mm": scene.pixel_size_mm,
+    ds.attrs.update({"scene": scene.name, "deformation_kind": scene.kind, "grid_step_px": step_px, "pixel_size_mm": scene.pixel_size_mm,
                      "origin_x_px": scene.origin_x_px, "origin_y_px": scene.origin_y_px,
                      "scene_json": scene.summary_json(), "effects_json": str(scene.effects)})
     if scene.test is None:

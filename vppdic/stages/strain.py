@@ -272,8 +272,12 @@ def _frame_log(ingest: xr.Dataset, frames: np.ndarray, name: str) -> np.ndarray:
 
 
 def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
-                 figures_dir=None) -> Path:
-    """Midspan kinematics of one test -> ``results/profiles/<test>.nc`` (+ figures)."""
+                 figures_dir=None, test_id: str | None = None) -> Path:
+    """Midspan kinematics of one test -> ``results/profiles/<test>.nc`` (+ figures).
+
+    Figures (when ``figures_dir`` is given): ``<test_id>_strain_maps.png`` and
+    ``<test_id>_profiles.png``; ``test_id`` defaults to the ingest file's ``test_id``.
+    """
     with xr.open_dataset(strain_nc, engine="h5netcdf") as s, \
             xr.open_dataset(dic_nc, engine="h5netcdf") as d, \
             xr.open_dataset(ingest_nc, engine="h5netcdf") as g:
@@ -314,7 +318,7 @@ def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
             "long_name": "(DIC - video gauge) / video gauge, where |video gauge| >= 1e-3"})
         out["gauge_median_abs_relative_error"] = ("gauge", np.array(summary), {
             "units": units.DIMENSIONLESS, "long_name": "median |relative error| over frames"})
-    out.attrs["test_id"] = str(a.get("test_id", Path(out_nc).stem))
+    out.attrs["test_id"] = str(test_id or a.get("test_id", Path(out_nc).stem))
     path = write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=inputs)
     if figures_dir is not None:
         from vppdic.report.kinematics_figures import write_kinematics_figures

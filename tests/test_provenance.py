@@ -53,3 +53,13 @@ def test_write_dataset_requires_units(tmp_path):
     with pytest.raises(ValueError, match="without a 'units' attr: \\['u'\\]"):
         write_dataset(ds, tmp_path / "x.nc", config={})
     assert not (tmp_path / "x.nc").exists()
+
+
+def test_atomic_write_gives_ordinary_permissions(tmp_path):
+    import os
+    target = tmp_path / "r.txt"
+    with atomic_path(target) as tmp:
+        tmp.write_text("x")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (target.stat().st_mode & 0o777) == (0o666 & ~umask)

@@ -149,3 +149,12 @@ def test_face_mask_covers_the_beam_height_minus_thinning():
     m2 = s.face_mask(2)
     assert m2[:, col].sum() == pytest.approx((40.0 - k.thinning_mm) / s.pixel_size_mm, abs=0.02)
     assert m2.min() >= 0 and m2.max() <= 1 + 1e-12
+
+
+def test_video_gauge_strain_is_the_exact_axial_strain_of_the_line():
+    from vppdic.synth.logs import gauge_strain
+    k = kin()
+    for y in (15.0, 0.0, -15.0):
+        assert gauge_strain(k, y, -40.0, 40.0) == pytest.approx(-0.004 * (y - 6.0), rel=1e-12, abs=1e-15)
+    exx, eyy, exy = k.strain_mm(np.array([3.0]), np.array([-19.0]))
+    assert exy[0] == 0 and eyy[0] == pytest.approx(k.eyy_mm(-19.0))

@@ -91,3 +91,17 @@ def test_sheared_dot_matches_independent_pixel_integral():
     cx = (S32 * xx).sum() / S32.sum()
     cy = (S32 * yy).sum() / S32.sum()
     assert abs(cx - x0) < 1e-3 and abs(cy - y0) < 1e-3
+
+
+def test_render_is_identical_for_any_thread_count():
+    import numba
+    s = Scene(make(BEAM, effects=[]))
+    n = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = s.render_clean(2)
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+        many = s.render_clean(2)
+    finally:
+        numba.set_num_threads(n)
+    assert np.array_equal(one, many)

@@ -209,6 +209,11 @@ class BeamKinematics:
         k, yna = self.curvature_per_mm, self.neutral_axis_mm
         return -k * (y - yna), -k * x, k * x, self.eyy_mm(y)
 
+    def strain_mm(self, x, y):
+        """Small strain (exx, eyy, exy) in the specimen frame (exy = 0: plane sections)."""
+        dudx, dudy, dvdx, dvdy = self.gradient_mm(x, y)
+        return dudx, dvdy, 0.5 * (dudy + dvdx)
+
     @property
     def thinning_mm(self) -> float:
         """Height loss = -int_{-h/2}^{h/2} eyy dy (closed form)."""

@@ -135,3 +135,17 @@ def test_moment_curvature_excludes_unloading_frames():
     res = fit_moment_curvature(m, k, displacement_mm=d)
     assert res.EI_i_Nmm2 == pytest.approx(LAW.EI_i_Nmm2, rel=0.01)
     assert res.diagnostics["n_frames"] == 80
+
+
+def test_moment_curvature_with_sparse_frames_flags_ei_i_but_keeps_ei_p():
+    # 25 frames uniform in curvature (like the demo DIC): ~1 frame in the linear region
+    m_fine = np.linspace(0.0, 3000.0, 300001)
+    k_fine = LAW.curvature(m_fine)
+    kappa = np.linspace(0.0, k_fine[-1], 25)
+    m = np.interp(kappa, k_fine, m_fine)
+    res = fit_moment_curvature(m, kappa)
+    assert np.isnan(res.EI_i_Nmm2) and res.status_i == Status.TOO_FEW_POINTS
+    assert res.diagnostics["secant_EI_i_Nmm2"] < LAW.EI_i_Nmm2
+    kd = np.linspace(*res.window_p_mm, 2001)
+    exact = np.polyfit(kd, np.interp(kd, k_fine, m_fine), 1)[0]
+    assert res.status_p == Status.OK and res.EI_p_Nmm2 == pytest.approx(exact, rel=0.01)

@@ -61,6 +61,8 @@ log = logging.getLogger(__name__)
 
 #: |t| of a window's quadratic term above which the window counts as curved (step 3).
 CURVATURE_T = 2.0
+#: fewer DIC frames than this in the moment-curvature EI_i window: NaN + TOO_FEW_POINTS
+MIN_FRAMES_INITIAL = 5
 
 
 @dataclass(frozen=True)
@@ -230,6 +232,7 @@ def fit_two_regions(x, y, *, window: float, contact: int = 0, plastic_fraction: 
         if knee.accepted:
             k, se, method = knee.slope, knee.slope_se, "smooth-bilinear knee model (accepted)"
             y0 = float(k * (xs - knee.origin))
+            e0 = int(np.searchsorted(x, xs + knee_fraction * (x[-1] - xs), side="right"))
     window_i = (float(x[s0]), float(x[min(e0, x.size) - 1]))
     origin = float(xs - y0 / k) if k > 0 else float(x[contact])
     diag["n_i"] = n
@@ -335,8 +338,12 @@ def fit_moment_curvature(moment_Nmm, curvature_per_mm, *, displacement_mm=None,
     maximum ``displacement_mm`` if given (else of maximum moment); frames whose curvature does
     not exceed every earlier one are dropped (DIC noise, hold). The two-region fit of the
     module docstring runs on M(kappa) with a window of ``window_fraction`` of the curvature
-    range; with sparse frames the straight-line slope of the steepest window is used (a
-    quadratic over a handful of frames that straddle the onset of softening overshoots).
+    range (at least 3 frames); with sparse frames the straight-line slope of the steepest
+    window is used (a quadratic over a handful of frames that straddle the onset of softening
+    overshoots). Fewer than ``MIN_FRAMES_INITIAL`` (5) frames in the initial window cannot
+    show whether they are still linear: EI_i is then NaN + ``TOO_FEW_POINTS`` (the secant is
+    in ``diagnostics["secant_EI_i_Nmm2"]``). With 25 frames over 90 mm (the demo scenes) that
+    is the case; EI_p is unaffected.
     Fewer than ``min_frames`` usable frames give NaN with ``Status.TOO_FEW_POINTS`` (no error:
     a short DIC sequence is data, not a caller mistake). Windows are in 1/mm
     (``window_i_mm`` keeps the field name; see ``diagnostics["window_units"]``).
@@ -366,11 +373,25 @@ def fit_moment_curvature(moment_Nmm, curvature_per_mm, *, displacement_mm=None,
                                Status.TOO_FEW_POINTS, Status.TOO_FEW_POINTS, "curvature",
                                "none", {"n_frames": int(kk.size), "window_units": "1/mm"})
     contact = int(np.argmax(kk > 0)) if np.any(kk > 0) else 0
-    window = window_fraction * float(kk[-1] - kk[0])
-    fit = fit_two_regions(kk, mm, window=window, contact=contact, plastic_fraction=plastic_fraction,
-                          max_plastic_ratio=max_plastic_ratio, min_points=3,
-                          min_points_quadratic=10**9, knee_fraction=0.0)
+    # at least 3 frames in the initial window (sparse DIC sequences: 25 frames over 90 mm)
+    window = max(window_fraction * float(kk[-1] - kk[0]),
+                 float(kk[min(contact + 2, kk.size - 1)] - kk[contact]) * (1 + 1e-9))
+    try:
+        fit = fit_two_regions(kk, mm, window=window, contact=contact,
+                              plastic_fraction=plastic_fraction, max_plastic_ratio=max_plastic_ratio,
+                              min_points=3, min_points_quadratic=10**9, knee_fraction=0.0)
+    except ValueError as exc:  # a short DIC sequence is data, not a caller mistake
+        return StiffnessResult(nan, nan, nan, nan, (nan, nan), (nan, nan), nan,
+                               Status.TOO_FEW_POINTS, Status.TOO_FEW_POINTS, "curvature",
+                               "none", {"n_frames": int(kk.size), "window_units": "1/mm",
+                                        "reason": str(exc)})
     diag = dict(fit.diagnostics, n_frames=int(kk.size), window_units="1/mm")
-    return StiffnessResult(fit.slope_i, fit.slope_p, fit.slope_i_se, fit.slope_p_se, fit.window_i,
-                           fit.window_p, fit.origin, fit.status_i, fit.status_p, "curvature",
+    ei_i, ei_i_se, status_i = fit.slope_i, fit.slope_i_se, fit.status_i
+    if fit.diagnostics.get("n_i", 0) < MIN_FRAMES_INITIAL:
+        # 2-4 frames cannot show whether they are still linear: the secant is kept as a
+        # diagnostic only (with 25 demo frames it is 8-12% low)
+        diag["secant_EI_i_Nmm2"] = ei_i
+        ei_i, ei_i_se, status_i = float("nan"), float("nan"), Status.TOO_FEW_POINTS
+    return StiffnessResult(ei_i, fit.slope_p, ei_i_se, fit.slope_p_se, fit.window_i,
+                           fit.window_p, fit.origin, status_i, fit.status_p, "curvature",
                            fit.method_i, diag)

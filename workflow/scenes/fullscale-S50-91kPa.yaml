@@ -7,6 +7,9 @@ camera: {width_px: 2448, height_px: 2048, pixel_size_mm: 0.051, bit_depth: 8, fr
 speckle: {mean_radius_px: 3.0, radius_spread: 0.15, area_fraction: 0.5, face_level: 0.85, background_level: 0.1, depth: 0.6, supersampling: 4}
 specimen: {type: S50, skin_thickness_mm: 0.5, vacuum_kPa: 91.0, length_mm: 580.0, width_mm: 120.0, height_mm: 40.0, support_span_mm: 480.0, load_span_mm: 240.0}
 placement: {origin_x_px: 1223.5, origin_y_px: 600.0}
+# DIC ROI +-48 mm about midspan: the sensor spans only 125 mm, and plane-section rotation moves
+# the ROI corners by ~8 mm along x at 90 mm crosshead, so a full-width ROI would leave the image.
+roi: {x_min_px: 282, x_max_px: 2165, y_min_px: 214, y_max_px: 986}
 deformation:
   kind: beam
   EI_i_Nmm2: 68.0e+5

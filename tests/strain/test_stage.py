@@ -149,3 +149,19 @@ def test_chunked_strain_equals_one_pass(stage_files, tmp_path):
         for name in ("exx", "eyy", "exy", "valid", "status"):
             np.testing.assert_array_equal(c[name].values, s[name].values)
         assert c.attrs["vsg_px"] == s.attrs["vsg_px"]
+
+
+def test_videogauge_input_function(tmp_path):
+    from types import SimpleNamespace
+
+    from vppdic.campaign import TestSource
+    from vppdic.stages.strain import videogauge_inputs_for
+    lab = tmp_path / "lab"
+    lab.mkdir()
+    (lab / "manifest.yaml").write_text("video_gauge: {file: vg.csv}\n")
+    tests = {"a": TestSource("a", str(lab)), "s": TestSource("s", str(lab), scene="s")}
+    wc = SimpleNamespace(test="a")
+    assert videogauge_inputs_for(tests, wc) == []  # named but missing: ingest reports it
+    (lab / "vg.csv").write_text("Time (s)\n")
+    assert videogauge_inputs_for(tests, wc) == [str(lab / "vg.csv")]
+    assert videogauge_inputs_for(tests, SimpleNamespace(test="s")) == []

@@ -28,7 +28,7 @@ from vppdic.strain.frames import face_rows, to_specimen_frame
 
 log = logging.getLogger(__name__)
 
-__all__ = ["run_strain", "run_profiles", "compute_profiles"]
+__all__ = ["run_strain", "run_profiles", "compute_profiles", "videogauge_inputs_for"]
 
 
 def _as_sequence(ds: xr.Dataset) -> xr.Dataset:
@@ -106,6 +106,23 @@ def run_strain(dic_nc, out_nc, *, config: StrainConfig, ingest_nc=None,
             if key in src.attrs:
                 out.attrs.setdefault(key, src.attrs[key])
     return write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=inputs)
+
+
+def videogauge_inputs_for(tests, wildcards) -> list[str]:
+    """Snakemake input function: the video-gauge export a lab test's manifest names (so that
+    editing it re-runs profiles); empty without one and for synthetic tests, whose folder is
+    rendered after the DAG is built (their synth outputs already trigger the chain)."""
+    import yaml
+
+    source = tests[wildcards.test]
+    folder = Path(source.folder)
+    manifest = folder / "manifest.yaml"
+    if getattr(source, "synthetic", False) or not manifest.is_file():
+        return []
+    with open(manifest, encoding="utf-8") as fh:
+        vg = (yaml.safe_load(fh) or {}).get("video_gauge") or {}
+    path = folder / vg["file"] if vg.get("file") else None
+    return [str(path)] if path is not None and path.is_file() else []
 
 
 def _gauge_lines(manifest: dict, height_mm: float) -> list[GaugeLine]:

@@ -2,6 +2,12 @@
 # -> results/profiles/{test}.nc (specimen frame: midspan profiles, neutral axis, curvature,
 # thinning, virtual extensometers) + Figs. 6-7 style PNGs under results/figures/.
 # Both rules read the "strain" config section; bumping CODE_VERSIONS of strain or profiles re-runs them.
+import functools
+
+from vppdic.stages.strain import videogauge_inputs_for
+
+# Named input function: a lab test's video-gauge export, so editing it re-runs profiles.
+profiles_videogauge = functools.partial(videogauge_inputs_for, TESTS)
 
 
 rule strain:
@@ -26,6 +32,7 @@ rule profiles:
         strain="results/strain/{test}.nc",
         dic="results/dic/{test}.nc",
         ingest="results/ingest/{test}.nc",
+        videogauge=profiles_videogauge,
     output:
         nc="results/profiles/{test}.nc",
         maps="results/figures/{test}_strain_maps.png",

@@ -105,3 +105,13 @@ def test_render_is_identical_for_any_thread_count():
     finally:
         numba.set_num_threads(n)
     assert np.array_equal(one, many)
+
+
+def test_pixel_integration_error_is_below_a_thousandth_of_a_pixel_on_subsets():
+    """Grey error of 4x4 supersampling (vs 32x32) seen by a 25x25 Gauss-Newton step."""
+    from vppdic.bench.render import subset_shift_px
+    s = Scene(make(camera={"width_px": 100, "height_px": 100},
+                   deformation={"kind": "affine", "ux": 0.03, "uy": 0.02, "vx": -0.01, "vy": -0.02}))
+    a, ref = s.render_clean(2, supersampling=4), s.render_clean(2, supersampling=32)
+    gy, gx = np.gradient(ref)
+    assert subset_shift_px(a - ref, gx, gy) < 1e-3

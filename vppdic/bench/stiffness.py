@@ -7,7 +7,7 @@ curved from the start), and "demo": the demo scenes' calibrated law (:mod:`vppdi
 Table II EI_i and EI_p, 5 Hz log). Per load-cell noise level the mean and worst |error| over seeds of
 
 * baseline: the maximum straight-line slope over sliding 3 mm windows (design 7 prototype),
-* EI_i: :func:`vppdic.mechanics.fit_flexural_stiffness` (quadratic tangent, narrowed window),
+* EI_i: :func:`vppdic.mechanics.fit_flexural_stiffness` (stable window / knee model),
 * EI_p: against the exact LSQ slope over the plastic window (our EI_p definition),
 
 and the fit time as a ratio to the baseline scan alone, timed in the same process.

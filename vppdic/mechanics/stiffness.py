@@ -23,6 +23,11 @@ at midspan) and moment against curvature from DIC (EI = dM/dkappa directly).
    Measured (``vppdic bench stiffness``, 4 beams x 4 seeds, 10 Hz): sharp-onset logs at
    0.02 N noise 0.08% mean / 0.18% worst error (sliding 3 mm max slope: 0.28 / 0.74%);
    curved-from-the-start logs 1.1 / 1.7% (max slope: 7.1 / 11.6%).
+   Then a smooth-bilinear knee model (:mod:`vppdic.mechanics.knee`) is fitted to the first
+   quarter of the branch; its tangent at the origin replaces the local one only if the
+   binned residuals match the load noise and it agrees with the local quadratic tangent
+   (at 0.05 N on logs whose tangent falls from the first millimetre no local fit beats
+   ~1.5%; the accepted model gets 0.08% mean / 0.22% worst on the demo scenes' law).
 4. Toe compensation (ASTM D790 style): the corrected origin x0 is where the tangent line at
    the window start reaches zero load; ``origin_mm`` reports it (it includes any zero-load
    approach gap). x0 fixes the plastic window; the slopes do not depend on it.

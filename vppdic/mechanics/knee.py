@@ -15,8 +15,8 @@ branch; its tangent at u = 0 is k_p + (k_i - k_p)(1 + d / sqrt(d^2 + r^2)) / 2.
 It is only *accepted* (:func:`knee_tangent` returns ``accepted=True``) when the data say
 the model fits: the residuals, averaged in 12 consecutive bins, are consistent with the
 load noise (mean of z^2 below ``max_bin_chi2`` = 2, z = bin mean / (sigma / sqrt(n_bin)),
-sigma from second differences), and the tangent agrees with the model-free local estimate
-within 2 of its standard errors. Curves of another shape (e.g. a linear start with a sharp
+sigma from second differences), and the tangent agrees with the model-free local quadratic
+tangent within 2 of its standard errors plus ``BIAS_ALLOWANCE`` (0.75%). Curves of another shape (e.g. a linear start with a sharp
 onset) fail the bin test and keep the local estimate.
 """
 from __future__ import annotations
@@ -27,6 +27,11 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from vppdic.mechanics.loadlog import robust_noise
+
+#: the local quadratic tangent it is checked against is itself biased by a few 0.1% on
+#: softening curves (it overshoots at low noise), so agreement allows this fraction on top
+#: of 2 standard errors
+BIAS_ALLOWANCE = 0.0075
 
 
 def _g(u, d, r):
@@ -96,6 +101,6 @@ def knee_tangent(x, y, *, start: int, fraction: float = 0.25, local_slope: float
     x0 = float(sol.x[4])
     if chi2 > max_bin_chi2:
         return KneeFit(k, se, x0, chi2, False, f"model misfit: binned chi2 {chi2:.2f} > {max_bin_chi2:g}")
-    if abs(k - local_slope) > 2.0 * local_se:
+    if abs(k - local_slope) > 2.0 * local_se + BIAS_ALLOWANCE * abs(local_slope):
         return KneeFit(k, se, x0, chi2, False, "knee tangent disagrees with the local estimate")
     return KneeFit(k, se, x0, chi2, True, "accepted")

@@ -198,7 +198,7 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     # added as exact targets when they are few, else read from a monotone cubic (PCHIP) of the
     # computed curve (measured on the fibre curve: < 0.2 % with 30 graded steps)
     grid = dmax * np.linspace(0.0, 1.0, n_steps + 1)[1:] ** 2
-    exact = d_req.size <= n_steps
+    exact = d_req.size <= n_steps or midspan
     targets = np.unique(np.concatenate([d_req[d_req > 0], grid]) if exact else grid)
     loads = {0.0: 0.0}
     snaps = {}
@@ -209,22 +209,20 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     step = nominal
     while ti < targets.size:
         d_next = min(targets[ti], d_now + step)
-        ok = False
-        sgn = sign
-        guess = None
+        good, sgn, guess, mismatch = None, sign, None, 0
         for _pass in range(branch_passes + 1):
             res = _newton(model, U, state, sgn, K, d_now, d_next, rtol, max_iter, guess)
             stats["iterations"] += res["iterations"]
-            if res is None or not res["converged"]:
-                break
+            if not res["converged"]:
+                break  # keep the last converged pass, if any
             new_sign = branch_sign(res["state"][0][:, 0] + res["state"][0][:, 1]
                                    + law.i1_offset_MPa)
-            mismatch = int(np.count_nonzero(new_sign != sgn))
-            ok = True
+            good, mismatch = res, int(np.count_nonzero(new_sign != sgn))
             if mismatch == 0 or elastic_only:
                 break
             sgn, guess = new_sign, res["U"]
-        if not ok:
+        res = good
+        if res is None:
             stats["cuts"] += 1
             step *= 0.5
             if step < 1e-6 * max(nominal, 1e-12):

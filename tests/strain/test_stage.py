@@ -165,3 +165,15 @@ def test_videogauge_input_function(tmp_path):
     (lab / "vg.csv").write_text("Time (s)\n")
     assert videogauge_inputs_for(tests, wc) == [str(lab / "vg.csv")]
     assert videogauge_inputs_for(tests, SimpleNamespace(test="s")) == []
+
+
+def test_chunked_profiles_equal_one_pass(stage_files, tmp_path):
+    tmp, _, pr = stage_files
+    run_profiles(tmp / "strain.nc", tmp / "dic.nc", tmp / "ingest.nc", tmp_path / "p.nc",
+                 config=StrainConfig(), frames_per_chunk=2)
+    with xr.open_dataset(tmp_path / "p.nc", engine="h5netcdf") as c:
+        for name in pr.data_vars:
+            # batch sizes change numpy's summation order: equal to rounding
+            np.testing.assert_allclose(c[name].values, pr[name].values, rtol=1e-12, atol=1e-15,
+                                       err_msg=name)
+        np.testing.assert_array_equal(c.gauge_x_to_mm.values, pr.gauge_x_to_mm.values)

@@ -149,7 +149,8 @@ def _video_gauge(manifest: dict, test_folder: str | None):
 
 def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
                      pixel_size_mm: float, origin_x_px: float, origin_y_px: float,
-                     config: StrainConfig, lines: list[GaugeLine] | None = None) -> xr.Dataset:
+                     config: StrainConfig, lines: list[GaugeLine] | None = None,
+                     clip_lines: bool = True) -> xr.Dataset:
     """Profiles, neutral axis, curvature, fibre strains, thinning and virtual extensometers.
 
     No I/O. ``strain``/``dic`` on ``(frame, y, x)``. With ``config.mask_edge_subsets`` the DIC
@@ -226,12 +227,8 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
         coords={"frame": frames, "height": ("height", Y, {
             "units": units.MILLIMETRE, "long_name": "specimen Y up from mid-height"})})
     lines = lines if lines is not None else default_lines(height_mm)
-    clipped = [_clip_line(g, dsp) for g in lines]
-    for g, c in zip(lines, clipped):
-        if c != g:
-            log.warning("gauge line %s shortened to X in [%.2f, %.2f] mm to fit the DIC grid",
-                        g.name, c.x_from_mm, c.x_to_mm)
-    lines = clipped
+    if clip_lines:
+        lines = _clip_lines(lines, dsp)
     gs = np.stack([line_strain(g, dsp.u.values, dsp.v.values, dsp.x.values, dsp.y.values)
                    for g in lines], axis=1) if lines else np.zeros((frames.size, 0))
     out = out.assign_coords(
@@ -277,6 +274,32 @@ def _clip_line(line: GaugeLine, dsp: xr.Dataset) -> GaugeLine:
     return clip_to_grid(line, x, margin_points=1)
 
 
+def _clip_lines(lines: list[GaugeLine], dsp: xr.Dataset) -> list[GaugeLine]:
+    clipped = [_clip_line(g, dsp) for g in lines]
+    for g, c in zip(lines, clipped):
+        if c != g:
+            log.warning("gauge line %s shortened to X in [%.2f, %.2f] mm to fit the DIC grid",
+                        g.name, c.x_from_mm, c.x_to_mm)
+    return clipped
+
+
+def _clip_lines_lazy(lines: list[GaugeLine], dic: xr.Dataset, conv: dict) -> list[GaugeLine]:
+    """:func:`_clip_lines` reading only the DIC rows around the gauge heights (all frames)."""
+    if not lines:
+        return lines
+    y_mm = -(dic.y.values - conv["origin_y_px"]) * conv["pixel_size_mm"]
+    idx = set()
+    for g in lines:
+        j = int(np.argmin(np.abs(y_mm - g.y_mm)))
+        idx.update(r for r in (j - 1, j, j + 1) if 0 <= r < y_mm.size)
+    keep = [k for k in ("u", "v", "status") if k in dic]
+    sub = dic[keep].isel(y=sorted(idx)).load()
+    if "status" in sub:
+        sub = sub.assign(u=sub.u.where(sub.status == Status.OK), v=sub.v.where(sub.status == Status.OK))
+    dsp = to_specimen_frame(sub[["u", "v"]], **conv)
+    return _clip_lines(lines, dsp.isel(y=np.argsort(dsp.y.values)))
+
+
 def _frame_log(ingest: xr.Dataset, frames: np.ndarray, name: str) -> np.ndarray:
     if name not in ingest:
         return np.full(frames.size, np.nan)
@@ -289,23 +312,54 @@ def _frame_log(ingest: xr.Dataset, frames: np.ndarray, name: str) -> np.ndarray:
 
 
 def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
-                 figures_dir=None, test_id: str | None = None) -> Path:
+                 figures_dir=None, test_id: str | None = None,
+                 frames_per_chunk: int = 32) -> Path:
     """Midspan kinematics of one test -> ``results/profiles/<test>.nc`` (+ figures).
 
+    Frames are read ``frames_per_chunk`` at a time (gauge lines are clipped once, from the DIC
+    rows around their heights over all frames), so memory stays bounded on long sequences.
     Figures (when ``figures_dir`` is given): ``<test_id>_strain_maps.png`` and
     ``<test_id>_profiles.png``; ``test_id`` defaults to the ingest file's ``test_id``.
     """
-    with xr.open_dataset(strain_nc, engine="h5netcdf") as s, \
-            xr.open_dataset(dic_nc, engine="h5netcdf") as d, \
-            xr.open_dataset(ingest_nc, engine="h5netcdf") as g:
-        strain, dic, ingest = s.load(), d.load(), g.load()
+    with xr.open_dataset(ingest_nc, engine="h5netcdf") as g:
+        ingest = g.load()
     a = ingest.attrs
     manifest = json.loads(a.get("manifest_json", "{}"))
     height = float(a["height_mm"])
+    conv = dict(pixel_size_mm=float(a["pixel_size_mm"]), origin_x_px=float(a["origin_x_px"]),
+                origin_y_px=float(a["origin_y_px"]))
     lines = _gauge_lines(manifest, height)
-    out = compute_profiles(strain, dic, height_mm=height, pixel_size_mm=float(a["pixel_size_mm"]),
-                           origin_x_px=float(a["origin_x_px"]), origin_y_px=float(a["origin_y_px"]),
-                           config=config, lines=lines)
+    with xr.open_dataset(strain_nc, engine="h5netcdf") as s_file, \
+            xr.open_dataset(dic_nc, engine="h5netcdf") as d_file:
+        strain, dic = _as_sequence(s_file), _as_sequence(d_file)
+        clipped = _clip_lines_lazy(lines, dic, conv)
+        keep_s = [k for k in ("exx", "eyy", "exy", "valid", "status", "centroid_dy") if k in strain]
+        keep_d = [k for k in ("u", "v", "status") if k in dic]
+        parts = []
+        n = strain.sizes["frame"]
+        for start in tqdm(range(0, n, frames_per_chunk), desc="profiles", unit="chunk",
+                          disable=None):
+            sl = slice(start, start + frames_per_chunk)
+            sc = strain[keep_s].isel(frame=sl).load()
+            dc = dic[keep_d].isel(frame=sl).load()
+            sc.attrs, dc.attrs = dict(strain.attrs), dict(dic.attrs)
+            parts.append(compute_profiles(sc, dc, height_mm=height, config=config,
+                                          lines=clipped, clip_lines=False, **conv))
+        out = parts[0] if len(parts) == 1 else xr.concat(
+            parts, dim="frame", data_vars="minimal", coords="minimal", compat="override")
+        out, inputs = _finish_profiles(out, ingest, manifest, lines, a, strain_nc, dic_nc,
+                                       ingest_nc, out_nc, test_id)
+        path = write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=inputs)
+        if figures_dir is not None:
+            from vppdic.report.kinematics_figures import write_kinematics_figures
+            write_kinematics_figures(strain, out, figures_dir, test_id=out.attrs["test_id"], **conv)
+    return path
+
+
+def _finish_profiles(out, ingest, manifest, lines, a, strain_nc, dic_nc, ingest_nc, out_nc,
+                     test_id):
+    """Load, moment, times and the video-gauge comparison of a profiles Dataset; returns it
+    with the list of input files read."""
     frames = out.frame.values
     load = _frame_log(ingest, frames, "frame_load_N")
     out["frame_load_N"] = ("frame", load, {"units": units.NEWTON, "long_name": "load at the frame"})
@@ -336,11 +390,4 @@ def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
         out["gauge_median_abs_relative_error"] = ("gauge", np.array(summary), {
             "units": units.DIMENSIONLESS, "long_name": "median |relative error| over frames"})
     out.attrs["test_id"] = str(test_id or a.get("test_id", Path(out_nc).stem))
-    path = write_dataset(out, out_nc, config={"strain": config.to_dict()}, inputs=inputs)
-    if figures_dir is not None:
-        from vppdic.report.kinematics_figures import write_kinematics_figures
-        write_kinematics_figures(strain, out, figures_dir, test_id=out.attrs["test_id"],
-                                 pixel_size_mm=float(a["pixel_size_mm"]),
-                                 origin_x_px=float(a["origin_x_px"]),
-                                 origin_y_px=float(a["origin_y_px"]))
-    return path
+    return out, inputs

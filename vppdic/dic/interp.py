@@ -32,11 +32,84 @@ def kind_code(name: str) -> int:
         raise ValueError(f"interpolation={name!r} is not known; use one of {sorted(KINDS)}") from None
 
 
+_Z = np.sqrt(3.0) - 2.0  # pole of the cubic B-spline prefilter
+_GAIN = (1.0 - _Z) * (1.0 - 1.0 / _Z)
+
+
+@nb.njit(cache=True, parallel=True)
+def _prefilter_rows(a):
+    """In-place cubic B-spline prefilter along axis 1, mirror boundary (Unser 1999), as
+    ``scipy.ndimage.spline_filter1d(order=3, mode="mirror")``."""
+    rows, n = a.shape
+    z = _Z
+    zn1 = z ** (n - 1)
+    for r in nb.prange(rows):
+        c = a[r]
+        for i in range(n):
+            c[i] *= _GAIN
+        c0 = c[0] + zn1 * c[n - 1]
+        zi = z
+        for i in range(1, n - 1):
+            if abs(zi) < 1e-300:  # the remaining terms are below double precision
+                break
+            c0 += zi * (c[i] + zn1 * c[n - 1 - i])
+            zi *= z
+        c[0] = c0 / (1.0 - zn1 * zn1)
+        for i in range(1, n):
+            c[i] += z * c[i - 1]
+        c[n - 1] = (z * c[n - 2] + c[n - 1]) * z / (z * z - 1.0)
+        for i in range(n - 2, -1, -1):
+            c[i] = z * (c[i + 1] - c[i])
+
+
+@nb.njit(cache=True, parallel=True)
+def _prefilter_cols(a):
+    """Same as :func:`_prefilter_rows` along axis 0, vectorised across columns in blocks."""
+    n, cols = a.shape
+    z = _Z
+    zn1 = z ** (n - 1)
+    nblk = (cols + 63) // 64
+    for b in nb.prange(nblk):
+        j0 = b * 64
+        j1 = min(cols, j0 + 64)
+        for i in range(n):
+            for j in range(j0, j1):
+                a[i, j] *= _GAIN
+        c0 = np.empty(j1 - j0)
+        for j in range(j0, j1):
+            c0[j - j0] = a[0, j] + zn1 * a[n - 1, j]
+        zi = z
+        for i in range(1, n - 1):
+            if abs(zi) < 1e-300:
+                break
+            for j in range(j0, j1):
+                c0[j - j0] += zi * (a[i, j] + zn1 * a[n - 1 - i, j])
+            zi *= z
+        for j in range(j0, j1):
+            a[0, j] = c0[j - j0] / (1.0 - zn1 * zn1)
+        for i in range(1, n):
+            for j in range(j0, j1):
+                a[i, j] += z * a[i - 1, j]
+        for j in range(j0, j1):
+            a[n - 1, j] = (z * a[n - 2, j] + a[n - 1, j]) * z / (z * z - 1.0)
+        for i in range(n - 2, -1, -1):
+            for j in range(j0, j1):
+                a[i, j] = z * (a[i + 1, j] - a[i, j])
+
+
 def coefficients(image: np.ndarray, kind: int) -> np.ndarray:
-    """Array the kernel interpolates: B-spline coefficients, or the image itself (float64)."""
+    """Array the kernel interpolates: B-spline coefficients, or the image itself (float64).
+
+    The B-spline prefilter runs in parallel (numba) along rows, then along columns; it equals ``scipy.ndimage.spline_filter(order=3, mode="mirror")`` to rounding.
+    """
     image = np.ascontiguousarray(image, dtype=np.float64)
     if kind == BSPLINE3:
-        return np.ascontiguousarray(scipy.ndimage.spline_filter(image, order=3, mode="mirror"))
+        if min(image.shape) < 3:
+            return np.ascontiguousarray(scipy.ndimage.spline_filter(image, order=3, mode="mirror"))
+        a = image.copy()
+        _prefilter_rows(a)
+        _prefilter_cols(a)
+        return a
     return image
 
 

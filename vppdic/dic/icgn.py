@@ -114,6 +114,33 @@ def _gradient(sd, f, g, fm, gm, ratio, n, npar, r, bvec):
     return cross
 
 
+@nb.njit(cache=True, fastmath=True)
+def _reference_subset(fim, gxim, gyim, cols, xc, yc, h, affine, f, sd):
+    """Reference intensities and steepest-descent images sd = grad f dW/dp of one subset
+    (flat images, unsigned indexing so the loops vectorise). Copies only: no rounding."""
+    side = 2 * h + 1
+    for j in range(side):
+        dy = float(j - h)
+        base = np.uint64((yc - h + j) * cols + xc - h)
+        o = j * side
+        for k in range(side):
+            dx = float(k - h)
+            q = base + np.uint64(k)
+            gx = gxim[q]
+            gy = gyim[q]
+            f[o + k] = fim[q]
+            if affine:
+                sd[0, o + k] = gx
+                sd[1, o + k] = gx * dx
+                sd[2, o + k] = gx * dy
+                sd[3, o + k] = gy
+                sd[4, o + k] = gy * dx
+                sd[5, o + k] = gy * dy
+            else:
+                sd[0, o + k] = gx
+                sd[1, o + k] = gy
+
+
 @nb.njit(cache=True)
 def _solve_one(s, xc, yc, p, fimg, gxim, gyim, coef, h, kind, affine, max_iter, tol,
                min_std, min_zncc, max_move, out_p, out_zncc, out_it, out_status):
@@ -137,23 +164,7 @@ def _solve_one(s, xc, yc, p, fimg, gxim, gyim, coef, h, kind, affine, max_iter, 
     r = np.empty(n)
     sd = np.empty((npar, n))
     # --- reference subset: intensities, steepest-descent images, Hessian (once) ---
-    i = 0
-    for dy in range(-h, h + 1):
-        for dx in range(-h, h + 1):
-            f[i] = fimg[yc + dy, xc + dx]
-            gx = gxim[yc + dy, xc + dx]
-            gy = gyim[yc + dy, xc + dx]
-            if affine:
-                sd[0, i] = gx
-                sd[1, i] = gx * dx
-                sd[2, i] = gx * dy
-                sd[3, i] = gy
-                sd[4, i] = gy * dx
-                sd[5, i] = gy * dy
-            else:
-                sd[0, i] = gx
-                sd[1, i] = gy
-            i += 1
+    _reference_subset(fimg.ravel(), gxim.ravel(), gyim.ravel(), cols, xc, yc, h, affine, f, sd)
     fm, df2 = _moments(f, n)
     H = np.zeros((6, 6))
     _hessian(sd, n, npar, H)

@@ -1,0 +1,53 @@
+"""Helpers that run the real Snakefile in a throw-away copy of the repository."""
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def copy_repo(dest: Path) -> Path:
+    """Copy the tracked (and untracked, not ignored) files of the checkout into ``dest``."""
+    files = subprocess.run(["git", "-C", str(REPO), "ls-files", "-co", "--exclude-standard"],
+                           capture_output=True, text=True, check=True).stdout.split()
+    for rel in files:
+        src = REPO / rel
+        if src.is_file():
+            (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dest / rel)
+    return dest
+
+
+def shrink_scene(path: Path, *, frames: int) -> None:
+    """Make a demo scene cheaper for tests: fewer frames over the same loading (same physics
+    and camera)."""
+    scene = yaml.safe_load(path.read_text())
+    test = scene.get("test", {})
+    loading_s = 60.0 * test.get("max_crosshead_mm", 90.0) / test.get("crosshead_rate_mm_per_min", 10.0)
+    scene["camera"]["n_frames"] = frames
+    scene["camera"]["frame_rate_Hz"] = (frames - 1) / loading_s
+    path.write_text(yaml.safe_dump(scene, sort_keys=False))
+
+
+def set_campaign(repo: Path, scenes: list[str], campaigns: list[str] | None = None) -> None:
+    """Point the workflow config at the given synthetic scenes (and raw campaigns)."""
+    path = repo / "workflow/config/config.yaml"
+    cfg = yaml.safe_load(path.read_text())
+    cfg["campaign"]["synthetic_scenes"] = scenes
+    if campaigns is not None:
+        cfg["campaign"]["campaigns"] = campaigns
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+
+
+def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 900):
+    cmd = ["snakemake", "--cores", "2", *args]
+    res = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
+    if check and res.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed ({res.returncode}):\n{res.stdout[-4000:]}\n"
+                             f"{res.stderr[-6000:]}")
+    return res
+

@@ -97,6 +97,38 @@ def run_case(name, ref, cur, field, *, clean=None, sigma=0.0, roi=None, grad=Non
     return ds, dt
 
 
+def noise_case(name, shape, f, clean, sigma, roi, threads, do_baseline, reps=4):
+    """Noisy translation pooled over ``reps`` noise realisations (the random error and the
+    bias of one realisation of ~1400 overlapping subsets are themselves noisy at ~5-10%)."""
+    du, dv, dt, n = [], [], 0.0, 0
+    for rep in range(reps):
+        ref = T.render(shape, seed=1, noise=sigma, noise_seed=10 + 2 * rep)
+        cur = T.render(shape, f, seed=1, noise=sigma, noise_seed=11 + 2 * rep)
+        t = time.perf_counter()
+        ds = correlate(ref, cur, roi=roi, threads=threads)
+        dt += time.perf_counter() - t
+        ut, vt = T.truth_at(ds, f)
+        ok = ds.status.values == Status.OK
+        du.append(np.where(ok, ds.u.values - ut, np.nan))
+        dv.append(np.where(ok, ds.v.values - vt, np.nan))
+        n += ok.size
+        if rep == 0 and do_baseline:
+            t = time.perf_counter()
+            bu, bv = baseline(ref, cur, ds.x.values, ds.y.values)
+            bdt = time.perf_counter() - t
+    du, dv = np.array(du), np.array(dv)
+    s = stats(du + 0.0, dv + 0.0, 0.0, 0.0)
+    s["n"] = n
+    b = crb(clean, ds.x.values, ds.y.values, sigma)
+    se = [float(np.std(np.nanmean(a, axis=(1, 2))) / np.sqrt(reps)) for a in (du, dv)]
+    line(name, "vppdic", s, dt, f"CRB {b:.5f} rand/CRB {s['rand'] / b:.3f} ({reps} noise "
+         f"realisations; bias std err {se[0]:.5f},{se[1]:.5f})")
+    if do_baseline:
+        ut, vt = T.truth_at(ds, f)
+        line(name, "baseline", stats(bu, bv, ut, vt), bdt,
+             f"speed ratio vppdic/baseline {bdt / (dt / reps):.2f}")
+
+
 def sinusoid_sweep(threads):
     print("sinusoid sweep v = 0.5 sin(2 pi x / P): amplitude transfer (fitted / true)")
     shape = (160, 1024)
@@ -163,10 +195,7 @@ def main() -> int:
     run_case("translation noise-free", clean, T.render(shape, f, seed=1), f, roi=roi,
              do_baseline=do_b, threads=th)
     for sigma in (0.007, 0.01):
-        ref = T.render(shape, seed=1, noise=sigma, noise_seed=5)
-        cur = T.render(shape, f, seed=1, noise=sigma, noise_seed=6)
-        run_case(f"translation noise {sigma:.1%}", ref, cur, f, clean=clean, sigma=sigma,
-                 roi=roi, do_baseline=do_b, threads=th)
+        noise_case(f"translation noise {sigma:.1%}", shape, f, clean, sigma, roi, th, do_b)
     g = (2e-3, 0.0, 0.0, -1e-3)
     fs = T.affine(0.3, g[0], g[1], -0.2, g[2], g[3], 256, 128)
     run_case("homogeneous strain", clean, T.render(shape, fs, seed=1), fs, roi=roi, grad=g,

@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from vppdic.config import ReportConfig
+from vppdic.config import ReportConfig, StiffnessConfig
 from vppdic.io import write_dataset
 from vppdic.stages.report import run_report
+from vppdic.stages.stiffness import run_stiffness
 
 
 def _files(tmp_path, test, vacuum, stiff_factor):
@@ -15,23 +16,26 @@ def _files(tmp_path, test, vacuum, stiff_factor):
     p = 40 * np.tanh(d / 25) * (vacuum / 91)
     ing = xr.Dataset({"displacement_mm": ("sample", d, {"units": "mm"}),
                       "load_N": ("sample", p, {"units": "N"})},
-                     attrs={"test_id": test, "vacuum_kPa": vacuum})
+                     attrs={"test_id": test, "vacuum_kPa": vacuum, "support_span_mm": 480.0,
+                            "load_span_mm": 240.0})
     dm = np.linspace(0, 90, 200)
     pm = 40 * np.tanh(dm / 25) * (vacuum / 91)
     mod = xr.Dataset({"displacement_mm": ("point", dm, {"units": "mm"}),
                       "vppb_load_N": ("point", pm * stiff_factor, {"units": "N"}),
                       "jcp_load_N": ("point", pm * 0.5, {"units": "N"})})
-    sti = xr.Dataset({"EI_i_Nmm2_ld": ((), 1.6e6 * vacuum / 23, {"units": "N mm^2"})})
     n = 5
     prof = xr.Dataset({k: ("frame", np.linspace(0, 1, n), {"units": u}) for k, u in
                        [("frame_load_N", "N"), ("neutral_axis_mm", "mm"), ("thinning_edges_mm", "mm"),
                         ("thinning_integral_mm", "mm"), ("curvature_per_mm", "1/mm")]})
-    paths = []
-    for stage, ds in (("ingest", ing), ("models", mod), ("stiffness", sti), ("profiles", prof)):
-        path = tmp_path / stage / f"{test}.nc"
-        write_dataset(ds, path, config={})
-        paths.append(str(path))
-    return paths
+    prof["moment_Nmm"] = ("frame", np.linspace(0, 2000.0, n), {"units": "N mm"})
+    prof["curvature_per_mm"] = ("frame", np.linspace(0, 1e-3, n), {"units": "1/mm"})
+    paths = {}
+    for stage, ds in (("ingest", ing), ("models", mod), ("profiles", prof)):
+        paths[stage] = tmp_path / stage / f"{test}.nc"
+        write_dataset(ds, paths[stage], config={})
+    paths["stiffness"] = tmp_path / "stiffness" / f"{test}.nc"
+    run_stiffness(paths["ingest"], paths["profiles"], paths["stiffness"], config=StiffnessConfig())
+    return [str(paths[k]) for k in ("ingest", "models", "stiffness", "profiles")]
 
 
 def test_report_roundtrip(tmp_path):
@@ -63,6 +67,15 @@ def test_report_roundtrip(tmp_path):
         assert avg[models.index("VPPB"), j23] == pytest.approx(15.0, abs=0.01)
         assert avg[models.index("JC-p"), j23] == pytest.approx(50.0, abs=0.01)
         assert "kinematics/t91/neutral_axis_mm" in fh
+        t2 = fh["table_ii"]
+        assert list(t2["vacuum_kPa"][()]) == [23.0, 91.0]
+        # P = 40 tanh(d/25) v/91: initial slope k = 1.6 v/91 N/mm -> EI = k a^2 (3L - 4a) / 12
+        k = 1.6 * np.array([23.0, 91.0]) / 91
+        np.testing.assert_allclose(t2["EI_i_ld_mean_Nmm2"][()], k * 120**2 * (3 * 480 - 480) / 12,
+                                   rtol=0.02)
+        assert np.all(np.isnan(t2["EI_i_mk_mean_Nmm2"][()]))  # 5 frames: too few, not counted
+    for fig in ("load_displacement.png", "moment_curvature.png", "load_displacement_models.png"):
+        assert (tmp_path / "fig" / fig).stat().st_size > 1000
     assert (tmp_path / "report" / "table_vi.md").read_text().count("VPPB") == 2
     assert (tmp_path / "fig" / "error_along_deformation.png").stat().st_size > 1000
     assert not list((tmp_path / "report").glob("*.tmp"))

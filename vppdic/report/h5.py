@@ -7,8 +7,10 @@ Layout (every dataset has ``units`` and ``long_name`` attributes):
     /table_vi/             model (str), vacuum_kPa, average_error_pct[model, vacuum],
                            maximum_error_pct, average_error_std_pct, maximum_error_std_pct,
                            worst_maximum_error_pct, rms_over_peak_pct, n_tests
-    /table_ii/             vacuum_kPa, test_id, EI_*_Nmm2 per test (load-displacement "_ld" and
-                           moment-curvature "_mk"), with standard errors
+    /table_ii/             Table II per vacuum level: vacuum_kPa, n_tests,
+                           EI_{i,p}_{ld,mk}_{mean,std}_Nmm2 and _n (ld = load-displacement,
+                           mk = DIC moment-curvature; only fits with status OK count)
+    /table_ii_per_test/    test_id, vacuum_kPa, every scalar EI_* of each test's stiffness file
     /tests/<test_id>/      attrs vacuum_kPa; displacement_mm, test_load_N, <model>_load_N,
                            <model>_error_pct (Eq. 30 along the deformation, Fig. 23)
     /kinematics/<test_id>/ frame_load_N, neutral_axis_mm, thinning_edges_mm,

@@ -16,7 +16,9 @@ from vppdic.io import atomic_path, provenance_attrs
 from vppdic.report import figures
 from vppdic.report.errors import ErrorCurve, loading_branch, relative_error_curve
 from vppdic.report.h5 import write_report
+from vppdic.report.stiffness_figures import plot_load_displacement, plot_moment_curvature
 from vppdic.report.table_vi import build_table_vi, markdown_table, table_vi_rows
+from vppdic.stages.stiffness import table_ii as stiffness_table_ii
 
 log = logging.getLogger(__name__)
 
@@ -48,18 +50,6 @@ def _stiffness_rows(stiffness: Sequence[xr.Dataset], test_ids: Sequence[str],
                 row[name] = float(var.values)
         rows.append(row)
     return rows
-
-
-def _table_ii(rows: list[dict[str, Any]]) -> pd.DataFrame:
-    """Table II per vacuum level: mean and spread over repeats of each EI column."""
-    df = pd.DataFrame(rows)
-    cols = [c for c in df.columns if c.startswith("EI_")]
-    if not cols:
-        return pd.DataFrame()
-    g = df.groupby("vacuum_kPa")[cols]
-    out = g.mean().add_suffix("_mean").join(g.std(ddof=1).fillna(0.0).add_suffix("_std"))
-    out["n_tests"] = g.size()
-    return out.reset_index()
 
 
 def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
@@ -120,12 +110,17 @@ def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
         "n_tests": (table.n_tests, "1", "tests at this level"),
     }
     stiff_rows = _stiffness_rows([_open(p) for p in stiffness_files], test_ids, vacuum)
-    table_ii = _table_ii(stiff_rows)
+    table_ii = stiffness_table_ii(stiffness_files).reset_index()
+    groups["table_ii"] = {c: (table_ii[c].to_numpy(dtype=float, copy=True),
+                              "kPa" if c == "vacuum_kPa" else
+                              ("1" if c == "n_tests" or c.endswith("_n") else "N mm^2"), c)
+                          for c in table_ii.columns}
     if stiff_rows:
         sdf = pd.DataFrame(stiff_rows)
-        groups["table_ii"] = {c: (sdf[c].to_numpy(copy=True).astype(object if c == "test_id" else float),
-                                  "kPa" if c == "vacuum_kPa" else ("1" if c == "test_id" else "N mm^2"),
-                                  c) for c in sdf.columns}
+        groups["table_ii_per_test"] = {
+            c: (sdf[c].to_numpy(copy=True).astype(object if c == "test_id" else float),
+                "kPa" if c == "vacuum_kPa" else ("1" if c == "test_id" else "N mm^2"), c)
+            for c in sdf.columns}
     kin: dict[str, dict[str, np.ndarray]] = {}
     for test, ppath in zip(test_ids, profile_files):
         prof = _open(ppath)
@@ -147,8 +142,7 @@ def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
 
     rows = table_vi_rows(table)
     _write_text(out_dir / "table_vi.csv", pd.DataFrame(rows).to_csv(index=False))
-    if not table_ii.empty:
-        _write_text(out_dir / "table_ii.csv", table_ii.to_csv(index=False))
+    _write_text(out_dir / "table_ii.csv", table_ii.to_csv(index=False))
     md = markdown_table(rows, [("model", "Model", "s"), ("vacuum_kPa", "Vacuum (kPa)", "g"),
                                ("average_error_pct", "Average error (%)", ".1f"),
                                ("maximum_error_pct", "Maximum error (%)", ".1f"),
@@ -158,6 +152,10 @@ def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
 
     figures.plot_model_overlays(fig_dir / "load_displacement_models.png", overlay, list(MODEL_VARIABLES))
     figures.plot_error_curves(fig_dir / "error_along_deformation.png", curves, vacuum)
+    plot_load_displacement(stiffness_files, fig_dir / "load_displacement.png",
+                           title="Load-displacement with EI_i / EI_p tangents (Fig. 3)")
+    plot_moment_curvature(stiffness_files, fig_dir / "moment_curvature.png",
+                          title="Moment-curvature from DIC (Fig. 4)")
     if kin:
         figures.plot_kinematics_vs_load(fig_dir / "neutral_axis_thinning.png", kin, vacuum)
     _write_text(out_dir / "index.md", _summary(md, table_ii, fig_dir, out_dir, test_ids))
@@ -170,11 +168,12 @@ def _summary(table_vi_md: str, table_ii: pd.DataFrame, fig_dir: Path, out_dir: P
     rel = os.path.relpath(fig_dir, out_dir)
     lines = ["# vppdic report", "", f"Tests: {', '.join(test_ids)}", "", table_vi_md, ""]
     if not table_ii.empty:
-        cols = [c for c in table_ii.columns if c.endswith("_mean")]
-        lines += ["# Table II (EI, N mm^2; mean over repeats)", "",
+        cols = [c for c in table_ii.columns if c.endswith("_mean_Nmm2")]
+        lines += ["# Table II (EI in N mm^2, mean over repeats; ld = load-displacement, "
+                  "mk = DIC moment-curvature; NaN = not measurable, see the stiffness files)", "",
                   markdown_table(table_ii.to_dict("records"),
-                                 [("vacuum_kPa", "Vacuum (kPa)", "g")] +
-                                 [(c, c.removesuffix("_mean"), ".3g") for c in cols]), ""]
+                                 [("vacuum_kPa", "Vacuum (kPa)", "g"), ("n_tests", "Tests", "d")] +
+                                 [(c, c.removesuffix("_mean_Nmm2"), ".3g") for c in cols]), ""]
     lines += ["# Figures", ""]
     for png in sorted(fig_dir.glob("*.png")):
         lines += [f"## {png.stem}", "", f"![{png.stem}]({rel}/{png.name})", ""]

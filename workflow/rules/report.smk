@@ -14,6 +14,8 @@ rule report:
         md="results/report/table_vi.md",
         index="results/report/index.md",
         overlay="results/figures/load_displacement_models.png",
+        fig3="results/figures/load_displacement.png",
+        fig4="results/figures/moment_curvature.png",
         errors="results/figures/error_along_deformation.png",
     params:
         code=CODE_VERSIONS["report"],

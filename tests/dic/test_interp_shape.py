@@ -69,3 +69,10 @@ def test_shape_algebra():
     assert np.isclose(s[0], 1.5 + 0.01 * 8) and np.isclose(s[3], -0.7 + 0.03 * 8)
     with pytest.raises(ValueError, match="singular"):
         shape.invert(np.array([0, -1.0, 0, 0, 0, 0]))
+
+
+@pytest.mark.parametrize("shape", [(48, 56), (7, 5), (3, 300)])
+def test_prefilter_equals_scipy_spline_filter(shape):
+    a = np.random.default_rng(2).uniform(size=shape)
+    got = interp.coefficients(a, interp.BSPLINE3)
+    assert np.max(np.abs(got - ndi.spline_filter(a, order=3, mode="mirror"))) < 1e-12

@@ -94,5 +94,8 @@ def test_main_job_rerun_and_kill(workspace):
     proc.wait()
     for nc in (results / "dic").glob("*.nc") if (results / "dic").is_dir() else []:
         xr.open_dataset(nc, engine="h5netcdf").close()  # whatever exists is complete
+    # after a SIGKILL Snakemake keeps its lock: the documented recovery is --unlock, then
+    # --rerun-incomplete (jobs that were running are redone from scratch)
+    snakemake(workspace, "--unlock")
     snakemake(workspace, "--rerun-incomplete")
     _assert_same(reference, _numeric_fingerprint(results))

@@ -62,7 +62,8 @@ STAGES = (
     Stage("dic", "vppdic.stages.dic", "run_dic", "dic_nc", "dic"),
     Stage("strain", "vppdic.stages.strain", "run_strain", "strain_nc", "strain"),
     Stage("profiles", "vppdic.stages.strain", "run_profiles", "profiles_nc", "strain"),
-    Stage("stiffness", "vppdic.stages.stiffness", "run_stiffness", "stiffness_nc", "stiffness"),
+    Stage("stiffness", "vppdic.stages.stiffness", "run_stiffness", "stiffness_nc", "stiffness",
+          per_frame=False),
     Stage("models", "vppdic.stages.models", "run_models", "models_nc", "models", per_frame=False),
 )
 SYNTH = Stage("synth", "vppdic.stages.synth", "render_scene", "test_dir", "synth")

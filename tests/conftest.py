@@ -1,4 +1,5 @@
-"""Shared analytic speckle scenes for the DIC tests (rendered once per session)."""
+"""Shared analytic speckle scenes for the DIC tests and the DIC hard cases (rendered once per
+session; exact Gaussian-dot truth, no interpolated images)."""
 import numpy as np
 import pytest
 

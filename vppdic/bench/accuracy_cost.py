@@ -151,7 +151,7 @@ def _jcp_studies(*, repeats: int, quick: bool) -> list[Study]:
 
 def run(*, threads: int = 2, repeats: int = 3, quick: bool = False) -> list[Study]:
     """All studies; ``quick`` shrinks images and meshes (for tests)."""
-    size = 192 if quick else 384
+    size = 192 if quick else 640
     studies = [_dic_study(0.7, threads=threads, repeats=repeats, size_px=size),
                _dic_study(1.4, threads=threads, repeats=repeats, size_px=size),
                _strain_study(threads=threads, repeats=repeats, size_px=size),
@@ -200,7 +200,7 @@ def main() -> int:
     p.add_argument("--out", default="results/bench/accuracy_cost.h5")
     p.add_argument("--figure", default="results/figures/accuracy_cost.png")
     p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--quick", action="store_true", help="small images and meshes")
     a = p.parse_args()
     logging.basicConfig(level=logging.INFO, stream=sys.stderr)

@@ -125,6 +125,10 @@ def plot_study(ax, study: Study) -> None:
             ax.plot(s.time_median_s, s.error, "*", ms=13, color="#d62728", label="default")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    from matplotlib.ticker import NullFormatter
+
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.yaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("time per run [s] (median)")
     ax.set_ylabel(f"{study.error_name} [{study.error_units}]")
     ax.set_title(study.name)

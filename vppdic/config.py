@@ -186,7 +186,7 @@ class DicConfig(Section):
     criterion: Criterion = Criterion.ZNSSD
     max_iterations: int = 50
     convergence_tol: float = 1e-4  #: norm of the warp update [px]
-    min_zncc: float = 0.6  #: below this a converged point gets LOW_ZNCC
+    min_zncc: float = 0.9  #: below this a converged point gets LOW_ZNCC
     min_contrast: float = 1e-3  #: subset intensity std / image range below this: LOW_CONTRAST
     reference_update_every: int = 0  #: frames between reference updates (0 = always frame 0)
     frames_per_chunk: int = 0  #: frames per DIC job (0 = whole test in one job)

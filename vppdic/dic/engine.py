@@ -56,7 +56,7 @@ class Correlator:
     def __init__(self, reference: np.ndarray, *, subset: int = 25, step: int = 8, roi=None,
                  mask=None, shape_function: str = "affine", interpolation: str = "bspline3",
                  presmoothing: str = "gaussian5", max_iterations: int = 50,
-                 convergence_tol: float = 1e-4, min_zncc: float = 0.6,
+                 convergence_tol: float = 1e-4, min_zncc: float = 0.9,
                  min_contrast: float = 1e-3, search_px: int | None = None, n_seeds: int = 9,
                  regions: int | None = None):
         if int(subset) != subset or subset < 5 or subset % 2 == 0:
@@ -285,7 +285,7 @@ class Correlator:
 def correlate(reference: np.ndarray, current: np.ndarray, *, subset: int = 25, step: int = 8,
               roi=None, mask=None, shape_function: str = "affine",
               interpolation: str = "bspline3", presmoothing: str = "gaussian5",
-              max_iterations: int = 50, convergence_tol: float = 1e-4, min_zncc: float = 0.6,
+              max_iterations: int = 50, convergence_tol: float = 1e-4, min_zncc: float = 0.9,
               min_contrast: float = 1e-3, search_px: int | None = None,
               threads: int | None = None, initial_guess=None) -> xr.Dataset:
     """Subset DIC of ``current`` against ``reference`` (2-D uint8/uint16/float arrays).

@@ -20,7 +20,7 @@ dic:
   criterion: znssd             # znssd (Table III)
   max_iterations: 50           # IC-GN iteration cap per subset [1]
   convergence_tol: 1.0e-4      # norm of the warp update that ends IC-GN [px]
-  min_zncc: 0.6                # converged points below this ZNCC are flagged LOW_ZNCC [1]
+  min_zncc: 0.9                # converged points below this ZNCC are flagged LOW_ZNCC [1]
   min_contrast: 1.0e-3         # subset grey std / full range below this is LOW_CONTRAST [1]
   reference_update_every: 0    # frames between reference updates; 0 = always the first frame [frames]
   frames_per_chunk: 0          # frames per DIC job; 0 = one job per test (best locally) [frames]

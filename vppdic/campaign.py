@@ -56,3 +56,32 @@ def discover_tests(raw_dir: str, campaigns: tuple[str, ...] | list[str],
                              f"{SCENES_DIR}/{scene}.yaml")
         add(TestSource(scene, f"{SYNTHETIC_ROOT}/{scene}", scene=scene))
     return dict(sorted(found.items()))
+
+
+def frame_count(source: TestSource, *, root: str | Path = ".") -> int:
+    """Number of frames of a test, known before anything runs (for frame-chunked DIC jobs):
+    ``camera.n_frames`` of the scene, or ``images.count`` of the lab manifest."""
+    import yaml
+
+    root = Path(root)
+    if source.synthetic:
+        path = root / SCENES_DIR / f"{source.scene}.yaml"
+        keys = ("camera", "n_frames")
+    else:
+        path = root / source.folder / "manifest.yaml"
+        keys = ("images", "count")
+    try:
+        value = (yaml.safe_load(path.read_text(encoding="utf-8")) or {})[keys[0]][keys[1]]
+    except (OSError, KeyError, TypeError, yaml.YAMLError) as exc:
+        raise ValueError(f"{path}: field {'.'.join(keys)}: cannot read the frame count "
+                         f"({exc}); it is needed to split DIC into frame chunks") from None
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ValueError(f"{path}: field {'.'.join(keys)}: found {value!r}; expected a positive integer")
+    return value
+
+
+def frame_chunks(n_frames: int, per_chunk: int) -> list[tuple[int, int]]:
+    """[start, stop) frame ranges of ``per_chunk`` frames covering ``n_frames``."""
+    if per_chunk < 1:
+        raise ValueError(f"per_chunk must be >= 1, got {per_chunk}")
+    return [(a, min(a + per_chunk, n_frames)) for a in range(0, n_frames, per_chunk)]

@@ -79,3 +79,34 @@ def test_stage_writes_contract(frames, tmp_path):
     assert ds.frame_time_s.attrs["units"] == "s" and ds.u.attrs["units"] == "px"
     assert np.all(_max_err(ds) < 0.01)
     ds.close()
+
+
+def test_stage_chunks_merge_to_the_single_job_result(frames, tmp_path):
+    """Workflow frame chunks (dic_chunk + dic_merge): identical to one job of the same config."""
+    from vppdic.campaign import frame_chunks
+    from vppdic.stages.dic import merge_dic_chunks, run_dic
+
+    paths = []
+    for k, f in enumerate(frames):
+        p = tmp_path / f"f{k:02d}.tif"
+        cv2.imwrite(str(p), np.round(f * 65535).astype(np.uint16))
+        paths.append(str(p))
+    ing = xr.Dataset({"frame_path": ("frame", np.array(paths, dtype=object)),
+                      "frame_time_s": ("frame", np.arange(6.0), {"units": "s"})},
+                     attrs={"roi_px_json": json.dumps({"x_min_px": 20, "x_max_px": 200,
+                                                       "y_min_px": 20, "y_max_px": 130})})
+    ing_nc = tmp_path / "ingest.nc"
+    ing.to_netcdf(ing_nc, engine="h5netcdf")
+    cfg = DicConfig.from_mapping({"step_px": 12, "frames_per_chunk": 4})
+    whole = xr.open_dataset(run_dic(ing_nc, tmp_path / "whole.nc", config=cfg, threads=1),
+                            engine="h5netcdf")
+    chunks = [run_dic(ing_nc, tmp_path / f"c{a}.nc", config=cfg, threads=1, frames=(a, b))
+              for a, b in frame_chunks(6, 4)]
+    assert frame_chunks(6, 4) == [(0, 4), (4, 6)]
+    merged = xr.open_dataset(merge_dic_chunks(chunks[::-1], tmp_path / "merged.nc"),
+                             engine="h5netcdf")
+    assert list(merged.frame.values) == list(range(6))
+    for name in ("u", "v", "ux", "uy", "vx", "vy", "zncc", "status", "iterations", "frame_time_s"):
+        assert np.array_equal(merged[name].values, whole[name].values, equal_nan=True), name
+    with pytest.raises(ValueError, match="do not tile"):
+        merge_dic_chunks(chunks[1:], tmp_path / "bad.nc")

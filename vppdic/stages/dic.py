@@ -54,3 +54,29 @@ def run_dic(ingest_nc: str | Path, out_nc: str | Path, *, config: DicConfig,
 
     inputs[str(ingest_nc)] = sha256_file(ingest_nc)
     return write_dataset(ds, out_nc, config={"dic": config.to_dict()}, inputs=inputs)
+
+
+def merge_dic_chunks(chunk_files, out_nc: str | Path) -> Path:
+    """Concatenate frame-chunk DIC files (from ``run_dic(..., frames=...)``) in frame order
+    into one ``results/dic/<test>.nc``; checks that the chunks tile the frames exactly."""
+    parts = []
+    for f in chunk_files:
+        with xr.open_dataset(f, engine="h5netcdf") as ds:
+            parts.append(ds.load())
+    if not parts:
+        raise ValueError("merge_dic_chunks: no chunk files")
+    parts.sort(key=lambda d: int(d["frame"].values[0]))
+    frames = [int(v) for d in parts for v in d["frame"].values]
+    if frames != list(range(len(frames))):
+        raise ValueError(f"merge_dic_chunks: chunks do not tile frames 0..{len(frames) - 1} "
+                         f"(got {frames[:3]}...{frames[-3:]})")
+    merged = xr.concat(parts, dim="frame", data_vars="minimal", coords="minimal",
+                       compat="override", combine_attrs="override")
+    prov = ("vppdic_version", "git_commit", "config_json", "input_sha256_json", "created_utc",
+            "python_version")
+    merged.attrs = {k: v for k, v in parts[0].attrs.items() if k not in prov}
+    config = json.loads(parts[0].attrs.get("config_json", "{}"))
+    from vppdic.io import sha256_file
+
+    return write_dataset(merged, out_nc, config=config,
+                         inputs={str(f): sha256_file(f) for f in chunk_files})

@@ -2,7 +2,7 @@
 # Named functions only (no lambdas), so that --lint and readers can follow them.
 import json
 
-from vppdic.campaign import discover_tests
+from vppdic.campaign import discover_tests, frame_chunks, frame_count
 from vppdic.config import load_sections
 from vppdic.stages import CODE_VERSIONS
 
@@ -31,3 +31,12 @@ def test_folder(wildcards):
 def section_json(name):
     """One validated config section as JSON (passed to scripts through params)."""
     return json.dumps(SECTIONS[name].to_dict(), sort_keys=True)
+
+
+def dic_chunk_files(wildcards):
+    """Chunk files of one test, from the frame count known before anything runs."""
+    n = frame_count(TESTS[wildcards.test])
+    return [
+        f"results/dic/chunks/{wildcards.test}/{a:05d}-{b:05d}.nc"
+        for a, b in frame_chunks(n, SECTIONS["dic"].frames_per_chunk)
+    ]

@@ -7,6 +7,7 @@
 #                                sacct where installed; use squeue on clusters without accounting)
 #   VPPDIC_SLURM_DIC_THREADS     CPUs per DIC job (default 4; <= the CPUs of one node)
 #   VPPDIC_SLURM_GROUP_PER_TEST  1: run the per-test stages of a test as one job (see below)
+#   VPPDIC_SLURM_NODE_CPUS       CPUs of one node, caps a grouped job's request (default 4)
 # Units: mem_mb [MB], runtime [min], threads [CPUs]. See docs/cluster.md.
 __use_yte__: true
 __definitions__:
@@ -39,6 +40,9 @@ max-status-checks-per-second: 1
     models: pertest
   group-components:
     pertest: 1
+  # A group job asks for the CPUs of the stages that may run side by side in it (dic and
+  # models: 4+2); --cores caps that at the CPUs of one node.
+  cores: ?int(os.environ.get("VPPDIC_SLURM_NODE_CPUS", "4"))
 
 # One sbatch array per rule for the per-test (and per-chunk) rules; the plugin groups the jobs
 # of one rule that are ready together (needs plugin >= 1.9, checked with 2.8.0).

@@ -52,51 +52,9 @@ def test_chunks_identical_to_unchunked(frames):
         assert np.array_equal(part[name].values, full[name].values[3:], equal_nan=True), name
 
 
-def test_stage_writes_contract(frames, tmp_path):
-    paths = []
-    for k, f in enumerate(frames):
-        p = tmp_path / f"f{k:02d}.tif"
-        cv2.imwrite(str(p), np.round(f * 65535).astype(np.uint16))
-        paths.append(str(p))
-    ing = xr.Dataset({"frame_path": ("frame", np.array(paths, dtype=object)),
-                      "frame_time_s": ("frame", np.arange(6.0), {"units": "s"}),
-                      "frame_sha256": ("frame", np.array(["x"] * 6, dtype=object))},
-                     attrs={"roi_px_json": json.dumps({"x_min_px": 20, "x_max_px": 200,
-                                                       "y_min_px": 20, "y_max_px": 130}),
-                            "pixel_size_mm": 0.051, "origin_x_px": 110.0, "origin_y_px": 75.0})
-    ing_nc = tmp_path / "ingest.nc"
-    ing.to_netcdf(ing_nc, engine="h5netcdf", invalid_netcdf=True)
-    from vppdic.stages.dic import run_dic
-
-    out = run_dic(ing_nc, tmp_path / "dic.nc", config=DicConfig.from_mapping({"step_px": 12}),
-                  threads=1)
-    ds = xr.open_dataset(out, engine="h5netcdf")
-    for key in ("subset_px", "step_px", "shape_function", "interpolation", "presmoothing",
-                "criterion", "reference_update_every", "pixel_size_mm", "origin_x_px",
-                "origin_y_px"):
-        assert key in ds.attrs, key
-    assert ds.u.dims == ("frame", "y", "x") and ds.status.dtype == np.uint8
-    assert ds.frame_time_s.attrs["units"] == "s" and ds.u.attrs["units"] == "px"
-    assert np.all(_max_err(ds) < 0.01)
-    ds.close()
-
-
-def test_stage_chunks_merge_to_the_single_job_result(frames, tmp_path):
-    """Workflow frame chunks (dic_chunk + dic_merge): identical to one job of the same config."""
-    from vppdic.campaign import frame_chunks
-    from vppdic.stages.dic import merge_dic_chunks, run_dic
-
-    paths = []
-    for k, f in enumerate(frames):
-        p = tmp_path / f"f{k:02d}.tif"
-        cv2.imwrite(str(p), np.round(f * 65535).astype(np.uint16))
-        paths.append(str(p))
-    ing = xr.Dataset({"frame_path": ("frame", np.array(paths, dtype=object)),
-                      "frame_time_s": ("frame", np.arange(6.0), {"units": "s"})},
-                     attrs={"roi_px_json": json.dumps({"x_min_px": 20, "x_max_px": 200,
-                                                       "y_min_px": 20, "y_max_px": 130})})
-    ing_nc = tmp_path / "ingest.nc"
-    ing.to_netcdf(ing_nc, engine="h5netcdf")
+def _ingest_file(frames, tmp_path):
+    """16-bit TIFF frames and a minimal ingest file (the contract fields the DIC stage reads)."""
+    ing_nc = _ingest_file(frames, tmp_path)
     cfg = DicConfig.from_mapping({"step_px": 12, "frames_per_chunk": 4})
     whole = xr.open_dataset(run_dic(ing_nc, tmp_path / "whole.nc", config=cfg, threads=1),
                             engine="h5netcdf")

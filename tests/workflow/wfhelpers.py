@@ -1,6 +1,7 @@
 """Helpers that run the real Snakefile in a throw-away copy of the repository."""
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -16,7 +17,10 @@ def copy_repo(dest: Path) -> Path:
                            capture_output=True, text=True, check=True).stdout.split()
     for rel in files:
         src = REPO / rel
-        if src.is_file():
+        if src.is_symlink():  # e.g. profiles -> workflow/profiles
+            (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+            os.symlink(os.readlink(src), dest / rel)
+        elif src.is_file():
             (dest / rel).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / rel)
     return dest

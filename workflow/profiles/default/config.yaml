@@ -1,7 +1,6 @@
-# Local profile for this 2-core machine. Snakemake loads a workflow's profiles/default by itself
-# only when it sits beside the Snakefile's folder (workflow/Snakefile layout); with the
-# Snakefile at the repository root, name it: `snakemake --workflow-profile workflow/profiles/default`
-# (plain `snakemake --cores 2` gives the same jobs, only without the settings below).
+# Local profile for this 2-core machine. Snakemake loads `profiles/default` beside the Snakefile
+# by itself; the repository-root link `profiles -> workflow/profiles` makes plain
+# `snakemake --cores 2` pick this file up ("Using workflow specific profile profiles/default").
 # Units: mem_mb [MB], runtime [min], threads [CPUs].
 cores: 2
 scheduler: greedy              # the ILP scheduler costs more than it saves on 2 cores

@@ -5,7 +5,8 @@ Prints, per case, vector RMS / max error [px], mean bias per component [px], gra
 ``cv2.matchTemplate`` + parabola baseline (integer search, 3-point parabola per axis). With
 noise the Cramer-Rao bound of the random error is printed: per subset and component
 var >= 2 sigma^2 / sum(f_x^2) (both images noisy), vector RMS over the points. Peers (al-dic,
-sun-dic, mudic) run only from their own venvs ``/work/peers/<name>/bin/python``; else skipped.
+sun-dic, mudic) run with ``--peers`` from their own venvs ``/work/peers/<name>/venv``
+(``vppdic.bench.peers``, ``scripts/install_peers.sh``); else skipped with a message.
 Speed: 2448 x 768 frame, step 8 (~28,000 points), threads=2, whole call (seeds included);
 ratios vs the baseline are the robust figures on a shared machine.
 """
@@ -30,6 +31,16 @@ from vppdic.status import Status
 
 H = 12
 SAMPLE3 = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "dic-challenge" / "Sample3"
+# Scene parameters (shared with vppdic.bench.peers)
+SHAPE = (256, 512)
+ROI = {"x_min_px": 30, "x_max_px": 481, "y_min_px": 30, "y_max_px": 225}
+SHIFT = (0.37, -0.61)
+GRAD = (2e-3, 0.0, 0.0, -1e-3)
+STRAIN_ARGS = (GRAD[0], GRAD[1], -0.2, GRAD[2], GRAD[3], 256, 128)   # affine(0.3, *STRAIN_ARGS)
+BIG = (768, 2448)
+ROI_BIG = {"x_min_px": 24, "x_max_px": 2423, "y_min_px": 24, "y_max_px": 743}
+KAPPA = 1e-5
+ROI_SAMPLE3 = {"x_min_px": 30, "x_max_px": 481, "y_min_px": 30, "y_max_px": 481}
 
 
 def baseline(ref, cur, xs, ys, search=16, guess=(0.0, 0.0)):
@@ -149,7 +160,7 @@ def sample3(threads, do_baseline):
         print(f"Sample 3: skipped (not found at {SAMPLE3})")
         return
     ref = cv2.imread(str(SAMPLE3 / "Sample3 Reference.tif"), cv2.IMREAD_UNCHANGED)
-    roi = {"x_min_px": 30, "x_max_px": 481, "y_min_px": 30, "y_max_px": 481}
+    roi = ROI_SAMPLE3
     for path in sorted(SAMPLE3.glob("Sample3-0* X* Y*.tif")):
         sx, sy = map(float, re.search(r"X([\d.]+) Y([\d.]+)", path.name).groups())
         cur = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
@@ -172,39 +183,54 @@ def compile_time():
           f"(empty cache), {float(warm.stdout.strip().splitlines()[-1]):.2f} s with cache=True")
 
 
-def peers():
-    for name in ("al-dic", "sun-dic", "mudic"):
-        py = Path("/work/peers") / name / "bin" / "python"
-        print(f"peer {name}: " + ("found but no driver written yet" if py.exists()
-                                  else "skipped: not installed"))
+def peers(args):
+    """Peers in their own venvs (vppdic.bench.peers; skipped with a message when absent)."""
+    from vppdic.bench import peers as P
+    if not args.peers:
+        for name in P.PEERS:
+            found = P.peer_python(name).exists()
+            print(f"peer {name}: " + ("installed; run with --peers" if found else
+                                      "skipped: not installed (bash scripts/install_peers.sh)"))
+        return
+    P.report(args.peers, quick=args.quick, threads=args.threads, cases=args.peer_cases)
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(prog="python -m vppdic.bench dic")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="skip the slow baseline runs")
+    ap.add_argument("--peers", nargs="*", default=None, metavar="NAME",
+                    help="also run the Python peers (al-dic sun-dic mudic; none named = all) "
+                         "from /work/peers/<name>/venv")
+    ap.add_argument("--peer-cases", default="all",
+                    help="cases the peers run: all, or a comma list of synthetic, sample3, speed")
+    ap.add_argument("--peers-only", action="store_true", help="run only the peers' part")
     args = ap.parse_args()
+    if args.peers is not None and not args.peers:
+        from vppdic.bench.peers import PEERS
+        args.peers = list(PEERS)
+    if args.peers_only:
+        peers(args)
+        return 0
     th, do_b = args.threads, not args.quick
     print(f"machine: {os.cpu_count()} cpus; threads={th}; subset 25, step 8, affine, bspline3, "
           "gaussian5")
     compile_time()
-    shape = (256, 512)
-    roi = {"x_min_px": 30, "x_max_px": 481, "y_min_px": 30, "y_max_px": 225}
+    shape, roi = SHAPE, ROI
     clean = T.render(shape, seed=1)
-    f = T.translation(0.37, -0.61)
+    f = T.translation(*SHIFT)
     run_case("translation noise-free", clean, T.render(shape, f, seed=1), f, roi=roi,
              do_baseline=do_b, threads=th)
     for sigma in (0.007, 0.01):
         noise_case(f"translation noise {sigma:.1%}", shape, f, clean, sigma, roi, th, do_b)
-    g = (2e-3, 0.0, 0.0, -1e-3)
-    fs = T.affine(0.3, g[0], g[1], -0.2, g[2], g[3], 256, 128)
+    g = GRAD
+    fs = T.affine(0.3, *STRAIN_ARGS)
     run_case("homogeneous strain", clean, T.render(shape, fs, seed=1), fs, roi=roi, grad=g,
              do_baseline=do_b, threads=th)
-    big = (768, 2448)
-    roi_b = {"x_min_px": 24, "x_max_px": 2423, "y_min_px": 24, "y_max_px": 743}
+    big, roi_b = BIG, ROI_BIG
     ref_b = T.render(big, seed=2)
     for offset in (0.0, 12.0):
-        fb = T.bending(1e-5, 1224, 384, u0=offset, v0=offset)
+        fb = T.bending(KAPPA, 1224, 384, u0=offset, v0=offset)
         cur_b = T.render(big, fb, seed=2)
         kappa_grad = None
         for sigma in (0.0, 0.01):
@@ -214,7 +240,7 @@ def main() -> int:
                      sigma=sigma, roi=roi_b, grad=kappa_grad, search=24,
                      do_baseline=do_b and sigma == 0.0, threads=th)
     print("speed (2448 x 768, bending, whole call, 3 repeats):")
-    fb = T.bending(1e-5, 1224, 384, u0=1.5, v0=3.0)
+    fb = T.bending(KAPPA, 1224, 384, u0=1.5, v0=3.0)
     cur_b = T.render(big, fb, seed=2)
     for threads in (1, th):
         for _ in range(3):
@@ -226,7 +252,7 @@ def main() -> int:
                   f"({ds.status.size / cpu:.0f} pts per cpu-s), load {os.getloadavg()[0]:.1f}")
     sample3(th, do_b)
     sinusoid_sweep(th)
-    peers()
+    peers(args)
     return 0
 
 

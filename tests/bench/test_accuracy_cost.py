@@ -25,3 +25,12 @@ def test_vppb_study_second_order():
     st = ac._vppb_study(repeats=1)
     err = {s.params["n_nodes"]: s.error for s in st.settings}
     assert err[16] / err[32] > 3.0 and err[200] < 1e-5
+
+
+def test_markdown_summary_names_the_three_picks():
+    from vppdic.bench.tradeoff import Setting, Study
+
+    st = Study("s", "err", "px", [Setting("a", {}, 1.0, 1.0, 0.0, is_default=True),
+                                  Setting("b", {}, 1.5, 0.1, 0.0), Setting("c", {}, 0.1, 9.0, 0.0)])
+    md = ac.markdown_summary([st])
+    assert "| s | err [px] | a: 1, 1 s | b: 1.5, 0.1 s | c: 0.1, 9 s |" in md

@@ -194,6 +194,24 @@ def print_summary(studies: list[Study], file=sys.stdout) -> None:
                       file=file)
 
 
+def markdown_summary(studies: list[Study]) -> str:
+    """README table: per study the default, the fastest setting within 2x of the default's
+    error, and the most accurate setting, with their errors and median times."""
+    lines = ["| study | error metric | default | fastest within 2x of default error | most accurate |",
+             "|---|---|---|---|---|"]
+    for st in studies:
+        rows = summary_rows(st)
+
+        def cell(s: Setting | None) -> str:
+            if s is None:
+                return "-"
+            err = "reference" if not np.isfinite(s.error) else f"{s.error:.3g}"
+            return f"{s.label}: {err}, {s.time_median_s:.3g} s"
+        lines.append(f"| {st.name} | {st.error_name} [{st.error_units}] | {cell(rows['default'])} "
+                     f"| {cell(rows['fastest_within_2x'])} | {cell(rows['most_accurate'])} |")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> int:
     p = argparse.ArgumentParser(prog="vppdic bench accuracy-cost", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -208,7 +226,13 @@ def main() -> int:
     studies = run(threads=a.threads, repeats=a.repeats, quick=a.quick)
     print_summary(studies)
     write(studies, a.out, a.figure, vars(a))
-    print(f"\nwrote {a.out} and {a.figure}")
+    from vppdic.io import atomic_path
+
+    md = a.out.rsplit(".", 1)[0] + ".md"
+    with atomic_path(md) as tmp:
+        tmp.write_text(f"Machine: {machine_description()}\n\n" + markdown_summary(studies))
+    print("\n" + markdown_summary(studies))
+    print(f"wrote {a.out}, {md} and {a.figure}")
     return 0
 
 

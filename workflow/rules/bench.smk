@@ -5,6 +5,7 @@ rule bench:
     output:
         h5="results/bench/accuracy_cost.h5",
         figure="results/figures/accuracy_cost.png",
+        md="results/bench/accuracy_cost.md",
     params:
         code=CODE_VERSIONS["report"],
     log:

@@ -15,7 +15,7 @@ for name in "${peers[@]}"; do
     mod="${MODULE[$name]:-}"
     if [ -z "$mod" ]; then echo "unknown peer '$name' (choose al-dic, sun-dic, mudic)"; exit 2; fi
     venv="$ROOT/$name/venv"
-    if [ -x "$venv/bin/python" ] && "$venv/bin/python" -c "import $mod" 2>/dev/null; then
+    if [ -x "$venv/bin/python" ] && "$venv/bin/python" -c "import $mod" >/dev/null 2>&1; then
         echo "$name: already installed in $venv"
         continue
     fi
@@ -24,7 +24,7 @@ for name in "${peers[@]}"; do
     "$PY" -m venv "$venv" || { echo "$name: venv creation failed"; status=1; continue; }
     "$venv/bin/python" -m pip install --quiet --upgrade pip wheel setuptools
     if "$venv/bin/python" -m pip install "$name" \
-        && "$venv/bin/python" -c "import $mod"; then
+        && "$venv/bin/python" -c "import $mod" >/dev/null; then
         echo "$name: installed ($("$venv/bin/python" -m pip show "$name" | grep '^Version'))"
     else
         echo "$name: install FAILED (see pip output above)"; status=1

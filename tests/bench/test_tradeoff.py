@@ -22,3 +22,11 @@ def test_summary_rows():
 def test_time_repeated_returns_result_and_positive_times():
     med, iqr, res = time_repeated(lambda: sum(range(1000)), repeats=3)
     assert res == 499500 and med > 0 and iqr >= 0
+
+
+def test_reference_setting_is_most_accurate():
+    st = Study("fe", "err", "1", [Setting("3mm", {}, 0.003, 4.0, 0.0, is_default=True),
+                                  Setting("6mm", {}, 0.02, 1.0, 0.0),
+                                  Setting("2mm", {}, float("nan"), 12.0, 0.0)])
+    rows = summary_rows(st)
+    assert rows["most_accurate"].label == "2mm" and rows["fastest_within_2x"].label == "3mm"

@@ -70,7 +70,9 @@ def summary_rows(study: Study) -> dict[str, Setting | None]:
     2x of the default's, and the most accurate setting."""
     default = next((s for s in study.settings if s.is_default), None)
     finite = [s for s in study.settings if np.isfinite(s.error)]
-    most_accurate = min(finite, key=lambda s: s.error, default=None)
+    # a setting without an error is the study's reference (e.g. the finest mesh): most accurate
+    reference = next((s for s in study.settings if not np.isfinite(s.error)), None)
+    most_accurate = reference or min(finite, key=lambda s: s.error, default=None)
     fastest = None
     if default is not None:
         ok = [s for s in finite if s.error <= 2 * default.error]
@@ -125,10 +127,11 @@ def plot_study(ax, study: Study) -> None:
             ax.plot(s.time_median_s, s.error, "*", ms=13, color="#d62728", label="default")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    from matplotlib.ticker import NullFormatter
+    from matplotlib.ticker import FuncFormatter, LogLocator
 
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.yaxis.set_minor_formatter(NullFormatter())
+    for axis in (ax.xaxis, ax.yaxis):  # few, short labels also on axes spanning < 1 decade
+        axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+        axis.set_minor_formatter(FuncFormatter(lambda v, _pos: f"{v:.2g}"))
     ax.set_xlabel("time per run [s] (median)")
     ax.set_ylabel(f"{study.error_name} [{study.error_units}]")
     ax.set_title(study.name)

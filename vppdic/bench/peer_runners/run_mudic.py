@@ -1,9 +1,11 @@
 """muDIC runner (global Q4 finite-element DIC: ``muDIC.DICAnalysis``), run with
 /work/peers/mudic/venv python.
 
-muDIC has no subsets; the closest to "25 px subsets, step 8" is a Q4 mesh whose nodes sit on
-the step-8 grid over the ROI (element side ``mudic_element_px``, default = step = 8 px; each
-node's shape function spans 2 x 8 = 16 px). Its defaults otherwise: bicubic interpolation
+muDIC has no subsets; the closest to "25 px subsets, step 8" is a Q4 mesh over the ROI with
+element side ``mudic_element_px`` (default 16 px: each node's shape function spans 32 x 32 px,
+about a 25 px subset's pixels; nodes every 16 px). Measured here: 8 px elements (nodes on the
+step-8 grid) give ~10x the Cramer-Rao bound at 1% noise and a MemoryError on the 2448 x 768
+frame. Its defaults otherwise: bicubic interpolation
 (interpolation_order 3), maxit 40, tol 1e-6, no initial guess (it starts from zero motion:
 muDIC has no integer search). Images: the float64 arrays. Reported points: the nodes
 (``xnodesT``/``ynodesT`` at frame 0), displacement = node position at frame 1 minus frame 0.
@@ -21,7 +23,7 @@ def solve(folder: Path, ref, cur, s):
     import muDIC as dic
     logging.getLogger().setLevel(logging.WARNING)
     r = s["roi"]
-    el = int(s.get("mudic_element_px", s["step_px"]))
+    el = int(s.get("mudic_element_px", 16))
     nx = (r["x_max_px"] - r["x_min_px"]) // el
     ny = (r["y_max_px"] - r["y_min_px"]) // el
     x0, y0 = float(r["x_min_px"]), float(r["y_min_px"])

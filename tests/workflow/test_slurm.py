@@ -100,13 +100,6 @@ def test_trivial_workflow_runs_through_slurm_with_profile_resources(slurm_cluste
 PROVENANCE_ONLY = {"created_utc", "DIMENSION_LIST", "REFERENCE_LIST"}
 
 
-def _stages_ready() -> str | None:
-    missing = [p.name for p in sorted((REPO / "workflow" / "rules").glob("*.smk"))
-               if p.name not in {"common.smk", "bench.smk"}
-               and not re.search(r"^rule \w+:", p.read_text(), re.M)]
-    return f"stage rules not written yet: {', '.join(missing)}" if missing else None
-
-
 def _copy_tree(dest: Path) -> None:
     """Copy the working tree as it is (tracked and untracked, not ignored), without results."""
     files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=REPO,
@@ -173,9 +166,6 @@ def _same(a, b) -> bool:
 
 @pytest.mark.slow
 def test_demo_campaign_through_slurm_equals_local_run(slurm_cluster, tmp_path):
-    reason = _stages_ready()
-    if reason:
-        pytest.skip(reason)
     work = tmp_path / "repo"
     _copy_tree(work)
     smk = [sys.executable, "-m", "snakemake", *_demo_config(work)]

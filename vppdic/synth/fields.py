@@ -15,6 +15,17 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def strain_from_gradient(ux, uy, vx, vy, *, measure: str = "small"):
+    """Strain ``(exx, eyy, exy)`` from the displacement gradient: small strain or
+    Green-Lagrange E = (F^T F - I) / 2 with F = I + grad u (exy is the tensor component)."""
+    if measure == "small":
+        return ux, vy, 0.5 * (uy + vx)
+    if measure == "green-lagrange":
+        return (ux + 0.5 * (ux**2 + vx**2), vy + 0.5 * (uy**2 + vy**2),
+                0.5 * (uy + vx + ux * uy + vx * vy))
+    raise ValueError(f"measure must be 'small' or 'green-lagrange', got {measure!r}")
+
+
 def _arr(x):
     return np.asarray(x, dtype=float)
 
@@ -33,13 +44,7 @@ class Field:
 
     def strain(self, x, y, *, measure: str = "small"):
         """Strain ``(exx, eyy, exy)`` in the field's own frame: small (default) or Green-Lagrange."""
-        ux, uy, vx, vy = self.gradient(x, y)
-        if measure == "small":
-            return ux, vy, 0.5 * (uy + vx)
-        if measure == "green-lagrange":
-            return (ux + 0.5 * (ux**2 + vx**2), vy + 0.5 * (uy**2 + vy**2),
-                    0.5 * (uy + vx + ux * uy + vx * vy))
-        raise ValueError(f"measure must be 'small' or 'green-lagrange', got {measure!r}")
+        return strain_from_gradient(*self.gradient(x, y), measure=measure)
 
 
 @dataclass(frozen=True)

@@ -182,13 +182,8 @@ class Scene:
 
     def truth_strain(self, frame: int, x_px, y_px, *, measure: str = "small"):
         """Exact (exx, eyy, exy) in the image frame: small strain or Green-Lagrange."""
-        ux, uy, vx, vy = self.truth_gradient(frame, x_px, y_px)
-        if measure == "small":
-            return ux, vy, 0.5 * (uy + vx)
-        if measure == "green-lagrange":
-            return (ux + 0.5 * (ux**2 + vx**2), vy + 0.5 * (uy**2 + vy**2),
-                    0.5 * (uy + vx + ux * uy + vx * vy))
-        raise ValueError(f"measure must be 'small' or 'green-lagrange', got {measure!r}")
+        return _fields.strain_from_gradient(*self.truth_gradient(frame, x_px, y_px),
+                                            measure=measure)
 
     # ----------------------------------------------------------------- rendering
     @functools.cached_property

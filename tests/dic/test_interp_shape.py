@@ -56,6 +56,23 @@ def test_gradients_are_derivatives_of_the_spline(image):
     assert abs(fd_x[0] - gx[r, q]) < 1e-7 and abs(fd_y[0] - gy[r, q]) < 1e-7
 
 
+def test_gradients_mirror_the_border_without_repeating_the_edge():
+    """At the image border the stencil mirrors about the edge pixel (index -1 -> 1), for
+    every kind (checked against the same stencil on an explicitly mirrored array)."""
+    rng = np.random.default_rng(3)
+    c = rng.random((9, 11))
+    pad = np.pad(c, 1, mode="reflect")  # numpy "reflect" does not repeat the edge
+    for kind in (interp.BSPLINE3, interp.BICUBIC, interp.BILINEAR):
+        w0, w1, w2 = interp._NODE_WEIGHTS[kind]
+        d = 0.5 * (pad[:, 2:] - pad[:, :-2])
+        want_x = w0 * d[:-2] + w1 * d[1:-1] + w2 * d[2:]
+        e = 0.5 * (pad[2:] - pad[:-2])
+        want_y = w0 * e[:, :-2] + w1 * e[:, 1:-1] + w2 * e[:, 2:]
+        gx, gy = interp.node_gradients(c, kind)
+        assert np.allclose(gx, want_x, rtol=0, atol=1e-15)
+        assert np.allclose(gy, want_y, rtol=0, atol=1e-15)
+
+
 def test_shape_algebra():
     p = np.array([1.5, 0.01, -0.02, -0.7, 0.03, 0.005])
     q = np.array([-0.2, -0.004, 0.01, 0.3, 0.002, -0.01])

@@ -45,7 +45,8 @@ def test_reference_hessian_is_sd_transpose_sd(coef):
     chol = np.zeros((n, 6, 6))
     st = np.zeros(n, np.uint8)
     hs = np.array([12, 7], dtype=np.int64)  # the second subset shrunk to 15 px
-    icgn.prepare_reference(np.arange(n), xs, ys, hs, nodes, fx, fy, 1, 1e-6, fm, df, chol, st)
+    icgn.prepare_reference(np.arange(n), xs, ys, hs, nodes, fx, fy, 1, 1e-6, fm, df, chol, st,
+                           *icgn.no_shared_rows(n, 1))
     assert np.all(st == Status.OK)
     for s in range(n):
         h = hs[s]
@@ -59,6 +60,40 @@ def test_reference_hessian_is_sd_transpose_sd(coef):
         f = nodes[win]
         assert fm[s] == pytest.approx(f.mean(), rel=1e-14)
         assert df[s] == pytest.approx(np.sqrt(((f - f.mean()) ** 2).sum()), rel=1e-12)
+
+
+@pytest.mark.parametrize("deg", [1, 2])
+def test_shared_row_sums_give_the_per_subset_hessian(coef, deg):
+    """Hessians from the row sums shared by a grid (icgn.row_moments) equal those each subset
+    sums itself, to rounding, and the means and norms are bitwise the same."""
+    nodes = interp.node_values(coef, interp.BSPLINE3, 12)
+    fx, fy = interp.node_gradients(coef, interp.BSPLINE3)
+    gx = np.array([20, 28, 36, 44], dtype=np.int64)
+    gy = np.array([18, 26, 34], dtype=np.int64)
+    yy, xx = np.meshgrid(gy, gx, indexing="ij")
+    xs, ys = xx.ravel().copy(), yy.ravel().copy()
+    n = xs.size
+    hs = np.full(n, 12, np.int64)
+    hs[5] = 7  # a shrunk subset takes the per-subset path in both runs
+    npar = 2 * icgn.n_basis(deg)
+    runs = []
+    for shared in (False, True):
+        fm, df = np.empty(n), np.empty(n)
+        chol = np.zeros((n, npar, npar))
+        st = np.zeros(n, np.uint8)
+        if shared:
+            y0, y1 = int(gy.min()) - 12, int(gy.max()) + 13
+            extra = (np.arange(n, dtype=np.int64) % gx.size,
+                     icgn.row_moments(fx, fy, y0, y1, gx, 12, deg), y0, 12)
+        else:
+            extra = icgn.no_shared_rows(n, deg)
+        icgn.prepare_reference(np.arange(n), xs, ys, hs, nodes, fx, fy, deg, 1e-6, fm, df,
+                               chol, st, *extra)
+        runs.append((fm, df, chol, st))
+    (fm0, df0, c0, s0), (fm1, df1, c1, s1) = runs
+    assert np.all(s0 == Status.OK) and np.array_equal(s0, s1)
+    assert np.array_equal(fm0, fm1) and np.array_equal(df0, df1)
+    assert np.allclose(c1, c0, rtol=0, atol=1e-13 * np.abs(c0).max())
 
 
 def test_correlator_reused_over_frames_equals_fresh_calls():

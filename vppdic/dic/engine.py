@@ -43,6 +43,14 @@ CAP_REFERENCE_SUBSET = 25
 #: reference subsets predicted (from the image noise) above this multiple of max_sigma_px are
 #: not attempted
 PRESCREEN = 1.5
+#: px beyond every position a subset can reach over which the B-spline prefilter of a frame
+#: window forgets the window's edge (pole 0.268: 0.268^32 < 1e-18)
+WINDOW_MARGIN = 32
+#: a window larger than this fraction of the frame is not worth it: the whole frame is used
+WINDOW_MAX_FRACTION = 0.8
+#: largest disagreement [px] of the two neighbours bracketing a point for their Hermite
+#: midpoint to be its warm start (a smooth field differs by its curvature term, << 1 px)
+HERMITE_AGREEMENT_PX = 1.0
 
 
 def set_threads(threads: int | None) -> int:
@@ -159,8 +167,21 @@ class Correlator:
         fy = np.ascontiguousarray(self.ref.gy, dtype=self.storage)
         icgn.prepare_reference(np.ascontiguousarray(idx, dtype=np.int64), self.kxs, self.kys,
                                self.hs, nodes, fx, fy, self.deg,
-                               self.min_contrast * self.ref.range, fm, df, chol, status)
+                               self.min_contrast * self.ref.range, fm, df, chol, status,
+                               *self._shared_rows(idx, fx, fy))
         return (self.kxs, self.kys, nodes, fx, fy, fm, df, chol, status, self.hs)
+
+    def _shared_rows(self, idx, fx, fy):
+        """Row sums shared by the full-size subsets (:func:`vppdic.dic.icgn.row_moments`)."""
+        full = idx[self.hs[idx] == self.h]
+        if full.size == 0:
+            return icgn.no_shared_rows(self.grid.size, self.deg)
+        y0 = max(int(self.kys[full].min()) - self.h, 0)
+        y1 = min(int(self.kys[full].max()) + self.h + 1, self.shape[0])
+        col = (np.arange(self.grid.size) % self.grid.shape[1]).astype(np.int64)
+        gxs = np.ascontiguousarray(self.grid.x, dtype=np.int64)
+        R = icgn.row_moments(fx, fy, y0, y1, gxs, self.h, self.deg)
+        return col, R, y0, self.h
 
     def _texture(self, reference, usable):
         """Noise, the predicted random error of every usable reference subset (from the
@@ -199,8 +220,51 @@ class Correlator:
 
     def _args(self, cur):
         coef = np.ascontiguousarray(cur.coef.reshape(cur.shape), dtype=self.storage)
-        return (self.refdata, coef, self.h, self.kind, self.deg,
-                self.iteration_cap, self.tols, self.min_zncc, float(self.subset))
+        return (self.refdata, (coef, np.int64(cur.origin[0]), np.int64(cur.origin[1])),
+                self.h, self.kind, self.deg, self.iteration_cap, self.tols, self.min_zncc,
+                float(self.subset))
+
+    def _prepare_current(self, current, window=None):
+        return prepare(current, kind=self.kind, presmoothing=self.presmoothing,
+                       reference=False, h=self.h, name="current", window=window)
+
+    def _window(self, prior):
+        """Rows and columns of the current frame that a warm-started frame can read:
+        the box of the predicted subset centres widened by what a subset may travel before
+        it is declared DIVERGED (``subset`` px from its start), its half size stretched by
+        the largest allowed gradient (0.5), the 4-tap stencil and ``WINDOW_MARGIN`` px over
+        which the B-spline prefilter forgets the window's edge. None (the whole frame) if
+        that covers most of the frame or nothing is predicted."""
+        fin = np.all(np.isfinite(prior[:, [0, self.kv]]), axis=1) & (self.hs >= 0)
+        if not fin.any():
+            return None
+        px = self.xs[fin] + prior[fin, 0]
+        py = self.ys[fin] + prior[fin, self.kv]
+        reach = self.subset + 1.5 * self.h + 2 + WINDOW_MARGIN
+        rows, cols = self.shape
+        y0 = max(int(np.floor(py.min() - reach)), 0)
+        y1 = min(int(np.ceil(py.max() + reach)) + 1, rows)
+        x0 = max(int(np.floor(px.min() - reach)), 0)
+        x1 = min(int(np.ceil(px.max() + reach)) + 1, cols)
+        if (y1 - y0) * (x1 - x0) > WINDOW_MAX_FRACTION * rows * cols:
+            return None
+        return (y0, y1, x0, x1)
+
+    def _widen(self, current, cur, state, out, a):
+        """After the warm start on a window: if any point still needs a seed search or left
+        the window (OUT_OF_IMAGE although its reference subset is usable), prepare the whole
+        frame and give those points a second chance by propagation from their solved
+        neighbours on it. Returns the (possibly new) prepared frame and kernel arguments."""
+        lost = (out[3] == icgn.OUT_OF_IMAGE) & (self.refdata[8] == icgn.OK)
+        if not (lost.any() or (state == 0).any()):
+            return cur, a
+        cur = self._prepare_current(current)
+        a = self._args(cur)
+        state[lost] = 0
+        sources = np.flatnonzero(out[3] == icgn.OK)
+        if sources.size and (state == 0).any():
+            icgn.propagate(sources, state, self.nbr, self.region, self.nreg, *a, *out)
+        return cur, a
 
     def _solve(self, idx, p0, cur, out):
         idx = np.ascontiguousarray(idx, dtype=np.int64)
@@ -252,11 +316,14 @@ class Correlator:
     # ------------------------------------------------------------------ main
     def run(self, current: np.ndarray, initial_guess=None) -> DicResult:
         """Correlate one current frame (see :class:`DicResult`)."""
-        cur = prepare(current, kind=self.kind, presmoothing=self.presmoothing, reference=False,
-                      h=self.h, name="current")
-        if cur.shape != self.shape:
-            raise ValueError(f"current: shape {cur.shape} differs from the reference "
+        if np.shape(current) != self.shape:
+            raise ValueError(f"current: shape {np.shape(current)} differs from the reference "
                              f"{self.shape}; frames of one test must share the camera size")
+        prior = self._initial(initial_guess)
+        warm = prior.shape[1] >= 6
+        if warm:
+            prior = to_kernel_layout(prior, self.width)
+        cur = self._prepare_current(current, self._window(prior) if warm else None)
         n = self.grid.size
         out = (np.full((n, self.width), np.nan), np.full(n, np.nan), np.zeros(n, np.int32),
                np.zeros(n, np.uint8))
@@ -268,11 +335,9 @@ class Correlator:
         state[unusable] = 1
         out[3][self.low_texture] = Status.LOW_CONTRAST
         state[self.low_texture] = 1
-        prior = self._initial(initial_guess)
         a = self._args(cur)
         self._isolated = []
-        if prior.shape[1] >= 6:  # warm start: every point from a guess, in parallel
-            prior = to_kernel_layout(prior, self.width)
+        if warm:  # warm start: every point from a guess, in parallel
             have = (state == 0) & np.all(np.isfinite(prior), axis=1)
             idx = self._warm(have, prior, cur, out)
             state[idx] = 1
@@ -282,6 +347,8 @@ class Correlator:
             if sources.size:
                 icgn.propagate(sources, state, self.nbr, self.region, self.nreg, *a, *out)
             prior = prior[:, [0, self.kv]]
+            if cur.window:
+                cur, a = self._widen(current, cur, state, out, a)
         for _round in range(50):
             todo = state == 0
             if not todo.any():
@@ -372,12 +439,58 @@ class Correlator:
                 best[take] = q[take]
                 score[take] = zn[q[take]]
         ok = best >= 0
+        self._hermite(pts, solved, stride, iy, ix, out, p0, ok)
         if ok.any():  # the affine part re-centred (second-order terms carried as they are)
             src = best[ok]
             q = from_kernel_layout(p[src]).copy()
             q[:, :6] = _shape.shifted(q[:, :6], (self.xs[pts[ok]] - self.xs[src]).astype(float),
                                       (self.ys[pts[ok]] - self.ys[src]).astype(float))
             p0[ok] = to_kernel_layout(q, self.width)
+
+    def _hermite(self, pts, solved, stride, iy, ix, out, p0, ok):
+        """Where two opposite solved neighbours ``a = q - d`` and ``b = q + d`` (d one lattice
+        step of ``stride`` horizontally, vertically or diagonally) bracket a point q, its
+        initial warp is their cubic Hermite midpoint: value (u_a + u_b)/2 + (grad u_a -
+        grad u_b).d/4 and gradient (grad u_a + grad u_b)/2, exact for any quadratic
+        displacement field (bending). A pair whose two linear predictions of the point differ
+        by more than ``HERMITE_AGREEMENT_PX`` is not used (one of them may sit on a wrong
+        peak; the best single neighbour decides then). Points so predicted are cleared from
+        ``ok``."""
+        if self.width < 6:
+            return
+        ny, nx = self.grid.shape
+        p, zn, st = out[0], out[1], out[3]
+        nbo = self.width // 2
+        score = np.full(pts.size, -np.inf)
+        ry, rx = iy[pts], ix[pts]
+        for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+            ay, ax, by, bx = ry - dy * stride, rx - dx * stride, ry + dy * stride, rx + dx * stride
+            inb = (ay >= 0) & (ay < ny) & (ax >= 0) & (ax < nx) & (by >= 0) & (by < ny) \
+                & (bx >= 0) & (bx < nx)
+            a = np.where(inb, ay * nx + ax, 0)
+            b = np.where(inb, by * nx + bx, 0)
+            good = inb & solved[a] & solved[b] & (st[a] == icgn.OK) & (st[b] == icgn.OK)
+            ddx = float(dx * stride * self.step)
+            ddy = float(dy * stride * self.step)
+            for c in range(2):  # the pair must agree: one of them on a wrong peak is not used
+                o = c * nbo
+                from_a = p[a, o] + p[a, o + 1] * ddx + p[a, o + 2] * ddy
+                from_b = p[b, o] - p[b, o + 1] * ddx - p[b, o + 2] * ddy
+                with np.errstate(invalid="ignore"):
+                    good &= np.abs(from_a - from_b) <= HERMITE_AGREEMENT_PX
+            sc = np.where(good, np.minimum(zn[a], zn[b]), -np.inf)
+            take = good & (sc > score)
+            if not take.any():
+                continue
+            score[take] = sc[take]
+            pa, pb = p[a[take]], p[b[take]]
+            q = 0.5 * (pa + pb)
+            for c in range(2):
+                o = c * nbo
+                q[:, o] += 0.25 * ((pa[:, o + 1] - pb[:, o + 1]) * ddx
+                                   + (pa[:, o + 2] - pb[:, o + 2]) * ddy)
+            p0[take] = q
+            ok[take] = False
 
     def _check_neighbours(self, out):
         """A solution farther than max(subset/2, 3) px from the median of its OK 4-neighbours

@@ -229,56 +229,187 @@ def _dx_powers(h, emax):
     return dxp
 
 
+@nb.njit(cache=True, fastmath=True)
+def _row_sums(fx_row, fy_row, x0, side, emax, dxp, prod, out):
+    """out[c, i] = sum_k g_c(x0 + k) dx_k^i over one subset row, c in (fx fx, fx fy, fy fy)."""
+    for k in range(side):
+        gx = fx_row[x0 + k]
+        gy = fy_row[x0 + k]
+        prod[0, k] = gx * gx
+        prod[1, k] = gx * gy
+        prod[2, k] = gy * gy
+    for c in range(3):
+        for i in range(emax + 1):
+            rs = 0.0
+            for k in range(side):
+                rs += prod[c, k] * dxp[i, k]
+            out[c, i] = rs
+
+
 @nb.njit(cache=True, parallel=True)
-def prepare_reference(idx, xs, ys, hs, nodes, fx, fy, deg, min_std, fm, df, chol, status):
+def row_moments(fx, fy, y0, y1, gxs, h, deg):
+    """Row sums shared by every full-size subset of a regular grid:
+    ``R[y - y0, m, c, i] = sum_k g_c(y, gxs[m] - h + k) dx_k^i`` for image rows y0..y1-1 and
+    grid columns ``gxs`` (c in fx fx, fx fy, fy fy; i <= 2 deg). Subsets of a grid with a
+    step smaller than the subset overlap by ``side / step`` rows, so computing each row's sums
+    once and summing them per subset (:func:`prepare_reference`) does a third of the work of
+    per-subset sums for Table III (25 px, step 8). Columns whose subset leaves the image are
+    left at zero (those subsets are OUT_OF_IMAGE anyway)."""
+    rows, cols = fx.shape
+    side = 2 * h + 1
+    emax = 2 * deg
+    dxp = _dx_powers(h, emax)
+    R = np.zeros((max(y1 - y0, 0), gxs.size, 3, emax + 1))
+    for y in nb.prange(y0, y1):
+        prod = np.empty((3, side))
+        for m in range(gxs.size):
+            x0 = gxs[m] - h
+            if x0 < 0 or x0 + side > cols:
+                continue
+            _row_sums(fx[y], fy[y], x0, side, emax, dxp, prod, R[y - y0, m])
+    return R
+
+
+@nb.njit(cache=True, fastmath=True)
+def _hessian_rows(fx, fy, xc, yc, h, deg, dxp, prod, M):
+    """Moments M[c, i, j] = sum gc dx^i dy^j over the subset, c in (fx fx, fx fy, fy fy),
+    i + j <= 2 deg, from row sums in powers of dx."""
+    side = 2 * h + 1
+    emax = 2 * deg
+    M[:] = 0.0
+    rs = np.empty((3, emax + 1))
+    for j in range(side):
+        _row_sums(fx[yc - h + j], fy[yc - h + j], xc - h, side, emax, dxp, prod, rs)
+        _accumulate_row(rs, float(j - h), emax, M)
+
+
+@nb.njit(cache=True, inline="always")
+def _accumulate_row(rs, dy, emax, M):
+    """M[c, i, j] += rs[c, i] dy^j for i + j <= emax."""
+    for c in range(3):
+        for i in range(emax + 1):
+            dyj = 1.0
+            for jj in range(emax + 1 - i):
+                M[c, i, jj] += rs[c, i] * dyj
+                dyj *= dy
+
+
+@nb.njit(cache=True)
+def _hessian_shared(R, y0, m, yc, h, deg, M):
+    """:func:`_hessian_rows` from the shared row sums of :func:`row_moments` (column m)."""
+    emax = 2 * deg
+    M[:] = 0.0
+    for j in range(2 * h + 1):
+        _accumulate_row(R[yc - h + j - y0, m], float(j - h), emax, M)
+
+
+@nb.njit(cache=True)
+def _assemble_hessian(M, deg, H):
+    """H[(c, a), (d, b)] = s_a s_b sum f_c f_d dx^(ia+ib) dy^(ja+jb) from the moments."""
+    nbas = n_basis(deg)
+    for c in range(2):
+        for a in range(nbas):
+            ra = c * nbas + a
+            for d in range(2):
+                pc = c + d  # 0: fx fx, 1: fx fy, 2: fy fy
+                for b in range(nbas):
+                    rb = d * nbas + b
+                    H[ra, rb] = (BASIS_SCALE[a] * BASIS_SCALE[b]
+                                 * M[pc, BASIS_EXP[a, 0] + BASIS_EXP[b, 0],
+                                     BASIS_EXP[a, 1] + BASIS_EXP[b, 1]])
+
+
+@nb.njit(cache=True)
+def _dx_powers(h, emax):
+    side = 2 * h + 1
+    dxp = np.empty((emax + 1, side))
+    for k in range(side):
+        dx = float(k - h)
+        v = 1.0
+        for i in range(emax + 1):
+            dxp[i, k] = v
+            v *= dx
+    return dxp
+
+
+@nb.njit(cache=True, parallel=True)
+def prepare_reference(idx, xs, ys, hs, nodes, fx, fy, deg, min_std, fm, df, chol, status,
+                      col, R, y0, hfull, nblk=8):
     """Per-subset reference data for the points ``idx`` (2-D node arrays ``nodes, fx, fy``:
     interpolant and its derivatives at the pixels; ``hs[s]`` the subset's own half size,
-    smaller at mask edges and image borders): mean ``fm[s]``, root sum of squared deviations ``df[s]``, the
-    Cholesky factor ``chol[s]`` of the Gauss-Newton Hessian (leading 2 n_basis(deg) block)
-    and ``status[s]`` (OK, OUT_OF_IMAGE for a subset that crosses the valid border,
-    LOW_CONTRAST for an intensity std below ``min_std`` or a singular Hessian)."""
+    smaller at mask edges and image borders): mean ``fm[s]``, root sum of squared deviations
+    ``df[s]``, the Cholesky factor ``chol[s]`` of the Gauss-Newton Hessian (leading
+    2 n_basis(deg) block) and ``status[s]`` (OK, OUT_OF_IMAGE for a subset that crosses the
+    valid border, LOW_CONTRAST for an intensity std below ``min_std`` or a singular Hessian).
+
+    A subset of half size ``hfull`` with ``col[s] >= 0`` takes its Hessian from the shared row
+    sums ``R`` of :func:`row_moments` (rows from ``y0``, grid column ``col[s]``); any other
+    subset (``col[s] = -1``, or shrunk) sums its own rows. ``nblk``: blocks of points (one
+    scratch set each) shared out among the threads."""
     rows, cols = nodes.shape
     npar = 2 * n_basis(deg)
     hmax = 0
     for jj in range(idx.size):
         hmax = max(hmax, hs[idx[jj]])
     dxp_max = _dx_powers(hmax, 2 * deg)
-    for jj in nb.prange(idx.size):
-        s = idx[jj]
-        xc = xs[s]
-        yc = ys[s]
-        h = hs[s]
-        fm[s] = np.nan
-        df[s] = np.nan
-        if h < 1 or xc - h < 1 or yc - h < 1 or xc + h >= cols - 2 or yc + h >= rows - 2:
-            status[s] = OUT_OF_IMAGE
-            continue
-        side = 2 * h + 1
-        n = side * side
-        dxp = dxp_max if h == hmax else _dx_powers(h, 2 * deg)
-        buf = np.empty(n)
-        for j in range(side):
-            for k in range(side):
-                buf[j * side + k] = nodes[yc - h + j, xc - h + k]
-        m, q = _moments(buf, n)
-        prod = np.empty((3, side))
+    nblk = max(1, min(idx.size, nblk))
+    for blk in nb.prange(nblk):  # one scratch set per block of points
+        buf = np.empty((2 * hmax + 1) ** 2)
+        prod = np.empty((3, 2 * hmax + 1))
         M = np.empty((3, 2 * MAX_DEG + 1, 2 * MAX_DEG + 1))
+        for jj in range(blk * idx.size // nblk, (blk + 1) * idx.size // nblk):
+            s = idx[jj]
+            _prepare_one(s, xs[s], ys[s], hs[s], rows, cols, nodes, fx, fy, deg, npar, min_std,
+                         hmax, dxp_max, buf, prod, M, fm, df, chol, status, col, R, y0, hfull)
+
+
+@nb.njit(cache=True, inline="always")
+def _prepare_one(s, xc, yc, h, rows, cols, nodes, fx, fy, deg, npar, min_std, hmax, dxp_max,
+                 buf, prod, M, fm, df, chol, status, col, R, y0, hfull):
+    """:func:`prepare_reference` for subset ``s`` (scratch ``buf, prod, M``)."""
+    fm[s] = np.nan
+    df[s] = np.nan
+    if h < 1 or xc - h < 1 or yc - h < 1 or xc + h >= cols - 2 or yc + h >= rows - 2:
+        status[s] = OUT_OF_IMAGE
+        return
+    side = 2 * h + 1
+    n = side * side
+    for j in range(side):
+        row = nodes[yc - h + j]
+        for k in range(side):
+            buf[j * side + k] = row[xc - h + k]
+    m, q = _moments(buf, n)
+    if h == hfull and col[s] >= 0 and yc - h >= y0 and yc + h - y0 < R.shape[0]:
+        _hessian_shared(R, y0, col[s], yc, h, deg, M)
+    else:
+        dxp = dxp_max if h == hmax else _dx_powers(h, 2 * deg)
         _hessian_rows(fx, fy, xc, yc, h, deg, dxp, prod, M)
-        H = chol[s]
-        _assemble_hessian(M, deg, H)
-        if not np.sqrt(q / n) >= min_std or not _cholesky(H, npar):
-            status[s] = LOW_CONTRAST
-            continue
-        fm[s] = m
-        df[s] = np.sqrt(q)
-        status[s] = OK
+    H = chol[s]
+    _assemble_hessian(M, deg, H)
+    if not np.sqrt(q / n) >= min_std or not _cholesky(H, npar):
+        status[s] = LOW_CONTRAST
+        return
+    fm[s] = m
+    df[s] = np.sqrt(q)
+    status[s] = OK
+
+
+def no_shared_rows(n: int, deg: int):
+    """``col, R, y0, hfull`` arguments of :func:`prepare_reference` that make every subset sum
+    its own rows (no shared row sums)."""
+    return (np.full(n, -1, np.int64), np.zeros((0, 0, 3, 2 * deg + 1)), 0, -1)
 
 
 # ---------------------------------------------------------------- per-frame iterations
 @nb.njit(cache=True)
-def _interp_subset(coef, xc, yc, h, deg, kind, p, px, py, g):
+def _interp_subset(cur, xc, yc, h, deg, kind, p, px, py, g):
     """Warped subset of the current frame into ``g`` (row-major); False if any warped pixel
-    leaves the valid interpolation domain. ``p`` holds (u-block, v-block) of n_basis(deg)."""
+    leaves the valid interpolation domain. ``p`` holds (u-block, v-block) of n_basis(deg).
+    ``cur = (coef, oy, ox)``: the coefficients of a window of the frame whose first row and
+    column are image row ``oy`` and column ``ox`` (0, 0 for the whole frame)."""
+    coef, oy, ox = cur
+    xc = xc - ox
+    yc = yc - oy
     rows, cols = coef.shape
     side = 2 * h + 1
     nbas = n_basis(deg)
@@ -507,7 +638,7 @@ def _solve_one(s, p0, ref, cur, hmax, kind, deg, max_iter, tols, min_zncc, max_m
     prepared reference ``ref = (xs, ys, nodes, fx, fy, fm, df, chol, status, hs)`` (2-D
     node arrays; ``hs[s]`` the subset's half size, ``hmax`` the full one, a compile-time
     constant that sizes the scratch ``work``); ``tols[s]`` the subset's stopping tolerance;
-    ``cur`` is the current frame's flat coefficient array. Full-size subsets run with the
+    ``cur`` is the current frame's ``(coef, oy, ox)`` (:func:`_interp_subset`). Full-size subsets run with the
     constant half size (fixed trip counts), shrunk ones with their own.
 
     Writes out_p[s], out_zncc[s], out_it[s], out_status[s]; failed subsets get NaN params.

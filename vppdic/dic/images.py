@@ -60,15 +60,35 @@ class Prepared:
     gy: np.ndarray | None = None
     smooth32: np.ndarray | None = None  #: float32 smoothed image for cv2.matchTemplate
     range: float = 1.0
+    origin: tuple = (0, 0)  #: image (row, column) of the first element of a window
+
+    @property
+    def window(self) -> bool:
+        """True if only a window of the frame was prepared."""
+        return self.origin != (0, 0) or self.shape != self.full_shape
+
+    full_shape: tuple = ()  #: shape of the whole frame
 
 
 def prepare(image: np.ndarray, *, kind: int, presmoothing: str, reference: bool, h: int,
-            name: str = "image") -> Prepared:
-    """Normalise, presmooth and build interpolation data for a reference or current frame."""
+            name: str = "image", window: tuple | None = None) -> Prepared:
+    """Normalise, presmooth and build interpolation data for a reference or current frame.
+
+    ``window = (y0, y1, x0, x1)``: prepare only rows y0..y1-1 and columns x0..x1-1 (a current
+    frame whose subsets stay well inside them; see ``docs/performance.md``). The float32 copy
+    for template matching is made for whole frames only."""
+    full_shape = np.shape(image)
+    origin = (0, 0)
+    if window is not None:
+        y0, y1, x0, x1 = (int(w) for w in window)
+        image = np.asarray(image)[y0:y1, x0:x1]
+        origin = (y0, x0)
     a, rng = as_float(image, name)
     sm = presmooth(a, presmoothing)
     coef = interp.coefficients(sm, kind)
-    out = Prepared(coef=coef.ravel(), shape=coef.shape, smooth32=sm.astype(np.float32), range=rng)
+    out = Prepared(coef=coef.ravel(), shape=coef.shape, range=rng, origin=origin,
+                   full_shape=tuple(full_shape),
+                   smooth32=sm.astype(np.float32) if window is None else None)
     if reference:
         out.nodes = interp.node_values(coef, kind, h)
         out.gx, out.gy = interp.node_gradients(coef, kind)

@@ -35,8 +35,9 @@ log = logging.getLogger(__name__)
 
 #: IC-GN stops once the update norm is below this fraction of the subset's predicted random
 #: error (or below ``convergence_tol``, whichever is larger): a smaller step cannot change
-#: the result by a meaningful fraction of its own uncertainty
-TOL_SIGMA_FRACTION = 0.05
+#: the result by a meaningful fraction of its own uncertainty (the error left after the last
+#: step is the convergence rate, ~0.1, times the step: 2 % of sigma, 0.02 % of the variance)
+TOL_SIGMA_FRACTION = 0.2
 #: subset size at which ``max_iterations`` applies as given; smaller subsets (slower linear
 #: convergence of Gauss-Newton on noisy data) get ``max_iterations * (25 / subset)^2``
 CAP_REFERENCE_SUBSET = 25

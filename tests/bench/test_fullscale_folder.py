@@ -1,7 +1,7 @@
 """The full-scale benchmark's shortened test folders must pass ingest like a lab folder."""
 import xarray as xr
 
-from vppdic.bench.fullscale import subset_folder
+from vppdic.bench.folders import subset_folder
 from vppdic.stages.ingest import ingest_test
 from vppdic.testing.raw_folder import write_example_folder
 

@@ -2,8 +2,8 @@
 
 The fixture starts slurmctld + slurmd + munged with .ci/slurm-setup.sh when `sinfo` does not
 answer, or skips. Test 1 proves that the executor plugin and the profile reach the cluster
-(per-rule threads/memory/runtime as sbatch saw them, array jobs); test 2 runs the demo campaign
-through SLURM and compares every result file with a `--cores 2` run of the same tree.
+(per-rule threads/memory/runtime as sbatch saw them, array jobs); test 2 runs the short demo
+campaign through SLURM and compares every result file with a `--cores 2` run of the same tree.
 """
 from __future__ import annotations
 
@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from vppdic.testing.demo import write_demo_campaign
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from slurm_fixture import (REPO, scontrol_job, slurm_cluster, slurm_env,  # noqa: E402,F401
@@ -113,18 +115,9 @@ def _copy_tree(dest: Path) -> None:
 
 
 def _demo_config(work: Path) -> list[str]:
-    """The demo campaign: the config's own tests, or else every demo scene of the tree."""
-    import yaml
-
-    config = yaml.safe_load((work / "workflow/config/config.yaml").read_text())
-    campaign = dict(config["campaign"])
-    if campaign.get("synthetic_scenes"):
-        return []
-    scenes = sorted(p.stem for p in (work / "vppdic/scenes").glob("demo-*.yaml"))
-    if not scenes:
-        pytest.skip("no demo scenes (vppdic/scenes/demo-*.yaml) and none in the config")
-    campaign["synthetic_scenes"] = scenes
-    (work / "demo_campaign.yaml").write_text(yaml.safe_dump({"campaign": campaign}))
+    """The short demo campaign (two vacua, 7 frames each; ``vppdic.testing.demo``): every
+    stage and every rule of the workflow, at a fraction of the full demo's time."""
+    write_demo_campaign(work / "demo_scenes", work / "demo_campaign.yaml", "short")
     return ["--configfile", "workflow/config/config.yaml", "demo_campaign.yaml"]
 
 

@@ -96,6 +96,18 @@ def test_shared_row_sums_give_the_per_subset_hessian(coef, deg):
     assert np.allclose(c1, c0, rtol=0, atol=1e-13 * np.abs(c0).max())
 
 
+def test_seed_score_is_the_subset_sum_of_the_squared_gradient():
+    """The texture score read from the Cholesky factors equals sum |grad f|^2 over the subset."""
+    c = Correlator(T.render((200, 300), seed=4))
+    use = (c.hs == c.h) & (c.refdata[8] == Status.OK)
+    e = c.ref.gx ** 2 + c.ref.gy ** 2
+    for s in np.flatnonzero(use)[::37]:
+        x, y = c.xs[s], c.ys[s]
+        want = e[y - c.h:y + c.h + 1, x - c.h:x + c.h + 1].sum()
+        assert c.score[s] == pytest.approx(want, rel=1e-12)
+    assert np.all(c.score[~use] == 0)
+
+
 def test_correlator_reused_over_frames_equals_fresh_calls():
     """One prepared reference serves every frame: identical to a fresh correlate per frame."""
     shape = (120, 160)

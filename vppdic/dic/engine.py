@@ -141,10 +141,6 @@ class Correlator:
         self.hs = np.where(self.inside & ~self.masked, hs, -1).astype(np.int64)
         self.kxs = self.xs  # kernel coordinates
         self.kys = self.ys
-        self.score = np.zeros(self.grid.size)
-        full = self.hs == h  # seeds are picked among full-size subsets
-        self.score[full] = _guess.texture(self.ref.gx, self.ref.gy, self.kxs[full],
-                                          self.kys[full], h)
         self.deg = icgn.DEGREE[self.shape_function]
         #: storage type of the image-sized kernel inputs (float64; float32 only for the
         #: measurement of its effect in vppdic.bench.dic_speed)
@@ -152,6 +148,7 @@ class Correlator:
         self.width = 12 if self.deg == 2 else 6  # kernel parameter columns
         self.kv = self.width // 2  # kernel column of v
         self.refdata = self._prepare_subsets(np.flatnonzero(self.hs >= 0))
+        self.score = self._seed_scores()
         self._texture(reference, self.refdata[8] == icgn.OK)
 
     def _prepare_subsets(self, idx):
@@ -183,6 +180,19 @@ class Correlator:
         gxs = np.ascontiguousarray(self.grid.x, dtype=np.int64)
         R = icgn.row_moments(fx, fy, y0, y1, gxs, self.h, self.deg)
         return col, R, y0, self.h
+
+    def _seed_scores(self) -> np.ndarray:
+        """Texture of every full-size usable subset, sum over it of |grad f|^2 (the
+        denominator of the Cramer-Rao bound), read from the Hessian's Cholesky factor: the
+        Hessian's entries for the constant basis of u and v are sum f_x^2 and sum f_y^2, i.e.
+        ``L[0, 0]^2`` and the squared norm of row ``n_basis`` of L. Seeds are picked among
+        the best-scoring points; 0 elsewhere."""
+        score = np.zeros(self.grid.size)
+        chol, status = self.refdata[7], self.refdata[8]
+        use = (self.hs == self.h) & (status == icgn.OK)
+        nbv = icgn.n_basis(self.deg)
+        score[use] = chol[use, 0, 0] ** 2 + np.sum(chol[use, nbv, :nbv + 1] ** 2, axis=1)
+        return score
 
     def _texture(self, reference, usable):
         """Noise, the predicted random error of every usable reference subset (from the

@@ -2,8 +2,9 @@
 
 Seeds are the best-textured valid points of a coarse block partition of the grid (texture =
 sum of the squared reference gradient over the subset, the denominator of the Cramer-Rao
-bound). Each seed's reference subset is searched in a window of +-``search`` px around the
-predicted position, so jumps much larger than a subset are found. The integer peak is the
+bound; :meth:`vppdic.dic.engine.Correlator._seed_scores`). Each seed's reference subset is
+searched in a window of +-``search`` px around the predicted position, so jumps much larger
+than a subset are found. The integer peak is the
 IC-GN start (``subpixel=True`` adds a parabola fit through the peak, used by the benchmark's
 naive baseline); keeping the start integer makes zero motion come out exactly zero.
 """
@@ -11,14 +12,6 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
-
-
-def texture(gx: np.ndarray, gy: np.ndarray, xs: np.ndarray, ys: np.ndarray, h: int) -> np.ndarray:
-    """Sum over each subset of |grad f|^2 (flat points ``xs, ys``)."""
-    e = (gx * gx + gy * gy).astype(np.float64)
-    box = cv2.boxFilter(e, cv2.CV_64F, (2 * h + 1, 2 * h + 1), normalize=False,
-                        borderType=cv2.BORDER_CONSTANT)
-    return box[ys, xs]
 
 
 def pick_seeds(candidates: np.ndarray, score: np.ndarray, grid_shape: tuple[int, int],

@@ -87,7 +87,7 @@ def slurm_snakemake_args() -> list[str]:
     """Command-line flags on top of the profile that suit a one-node test cluster."""
     return ["--workflow-profile", str(SLURM_PROFILE),
             "--slurm-init-seconds-before-status-checks", str(INIT_SECONDS),
-            "--latency-wait", "5", "--retries", "0"]
+            "--seconds-between-status-checks", "2", "--latency-wait", "5", "--retries", "0"]
 
 
 def scontrol_job(job_id: str) -> dict[str, str]:

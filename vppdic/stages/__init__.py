@@ -7,7 +7,7 @@ everything downstream; plain refactors that do not change results need no bump.
 CODE_VERSIONS: dict[str, str] = {
     "synth": "2",
     "ingest": "2",
-    "dic": "2",
+    "dic": "3",
     "strain": "1",
     "profiles": "1",
     "stiffness": "2",

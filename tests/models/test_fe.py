@@ -114,3 +114,6 @@ def test_fe_band_alone_stops_where_the_update_is_not_unique():
     P_f = fibre.load_displacement(d, law, **GEOM)
     assert 10.0 < r["stopped_at_mm"] < 60.0 and np.isnan(r["load_N"][2])
     np.testing.assert_allclose(r["load_N"][:2], P_f[:2], rtol=0.02)
+    # the stop names its cause: band points whose material tangent is indefinite
+    assert r["unstable_points"] > 0
+    assert "inside the transition band" in r["stop_reason"] and "(R- - R+)/3" in r["stop_reason"]

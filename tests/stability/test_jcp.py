@@ -220,13 +220,68 @@ def test_fibre_follows_the_branch_switch_to_120_mm(vac, span):
 
 @pytest.mark.parametrize("vac", [75.0, 91.0])
 def test_fe_follows_the_branch_switch_to_120_mm(vac):
-    # L = 480: the bottom row reaches I1 = 0 and is held there; the curve goes on to 120 mm
+    # L = 480: the bottom row reaches I1 = 0 and is held there; the curve goes on to 120 mm,
+    # although the held points have an indefinite tangent (an unstable path, followed here)
     law = law_at(vac, E_AT[vac], prestress=True)
     d = [60.0, 90.0, 120.0]
     r = fe.solve(d, law, mesh_mm=6.0, n_steps=15, **GEOM)
     P_f = fibre.load_displacement(d, law, **GEOM)
     assert np.all(np.isfinite(r["load_N"])) and r["held_points"] > 0
+    assert 0 < r["unstable_points"] <= r["held_points"]
     np.testing.assert_allclose(r["load_N"], P_f, rtol=0.02)
+
+
+def _plane_stress_held_tangent(law, strain, nu):
+    """Closed form of the tangent of a point held on I1 = 0 (prestress), from a virgin state.
+
+    Common eigenbasis of C and P: a = M^T C eps (a1 in-plane mean, a2, a3 deviatoric). The J2
+    return scales a1 by 1/(1 + c1 dg) and a2, a3 by 1/(1 + c2 dg); the hold fixes
+    b1 = 3p/sqrt(2), so 1 + c2 dg = 1 + kappa (a1/b1 - 1) (kappa = c2/c1) and
+    d b2/d a1 = -kappa a2 / (b1 den^2), d b2/d a2 = 1/den (a3 alike), d b1/d a = 0.
+    """
+    E = law.E_MPa
+    c1, c2 = E / (3 * (1 - nu)), E / (1 + nu)
+    kappa = c2 / c1
+    r2 = np.sqrt(2.0)
+    M = np.array([[1 / r2, -1 / r2, 0.0], [1 / r2, 1 / r2, 0.0], [0.0, 0.0, 1.0]])
+    C = fe_material.elastic_matrix(E, nu)
+    a = M.T @ (C @ strain)
+    b1 = -law.i1_offset_MPa / r2
+    den = 1 + kappa * (a[0] / b1 - 1)
+    J = np.array([[0.0, 0.0, 0.0], [-kappa * a[1] / (b1 * den**2), 1 / den, 0.0],
+                  [-kappa * a[2] / (b1 * den**2), 0.0, 1 / den]])
+    return M @ np.array([b1, a[1] / den, a[2] / den]), M @ J @ M.T @ C
+
+
+@pytest.mark.parametrize("strain", [[0.04, -0.012, 0.0], [0.04, -0.012, 0.02]])
+def test_held_point_tangent_is_indefinite_in_plane_stress(strain):
+    # a point held on I1 = 0 absorbs in-plane stretch by deviatoric flow, which relaxes its
+    # deviatoric stress: negative second-order work (the 1D fibre, where q = |s|, has tangent 0)
+    law = law_at(91, E91, prestress=True)
+    eps = np.array(strain)
+    st_, _ep, _eb, D, pl, held = fe_material.return_map(eps[None], np.zeros((1, 3)),
+                                                        np.array([0.05]), law, 0.3)
+    assert pl[0] and held[0]
+    s_ref, D_ref = _plane_stress_held_tangent(law, eps, 0.3)
+    np.testing.assert_allclose(st_[0], s_ref, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(D[0], D_ref, rtol=1e-9, atol=1e-12 * law.E_MPa)
+    np.testing.assert_allclose(np.array([1.0, 1.0, 0.0]) @ D_ref, 0.0, atol=1e-12)  # I1 held
+    lam = np.linalg.eigvalsh(0.5 * (D_ref + D_ref.T))
+    assert lam[0] < -0.1 * law.E_MPa and fe_material.indefinite(D, law.E_MPa)[0]
+
+
+def test_band_tangent_indefinite_only_below_the_gap_over_three():
+    # inside a band the radius falls by R- - R+ over PC + PT: narrower than about (R- - R+)/3
+    # (33 kPa at 52 kPa, ebar = 0.05) the tangent is indefinite; a wide band is stable
+    eps, eb = np.array([[0.002, -0.001, 0.03]]), np.array([0.05])
+    gap = yield_stress(eb, 52, "-")[0] - yield_stress(eb, 52, "+")[0]
+    assert gap / 3 == pytest.approx(0.0331, abs=1e-4)
+    for band, unstable in (((2.0, 5.0), True), ((100.0, 250.0), False)):
+        law = law_at(52, 5.0, transition_kPa=band)
+        st_, _ep, eb2, D, pl, _h = fe_material.return_map(eps, np.zeros((1, 3)), eb, law, 0.3)
+        w = float(law.tension_weight(st_[0, 0] + st_[0, 1]))
+        assert pl[0] and 0 < w < 1  # plastic, inside the band
+        assert fe_material.indefinite(D, law.E_MPa)[0] == unstable
 
 
 @pytest.mark.parametrize("opt", range(len(OPTIONS)))

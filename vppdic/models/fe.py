@@ -39,7 +39,7 @@ import scipy.sparse.linalg as spla
 from scipy.interpolate import PchipInterpolator
 
 from vppdic.mechanics.fourpoint import shear_span_mm
-from vppdic.models.fe_material import elastic_matrix, return_map
+from vppdic.models.fe_material import elastic_matrix, indefinite, return_map
 from vppdic.models.jcp_law import UniaxialLaw
 
 log = logging.getLogger(__name__)
@@ -178,7 +178,7 @@ class _Model:
         D4 = np.asarray(D).reshape(ne, 4, 3, 3)
         ke = np.matmul(self.BtW, np.matmul(D4, self.B)).sum(axis=1)
         K = sp.csr_matrix((ke.ravel(), (self.rows, self.cols)), shape=(self.mesh.ndof,) * 2)
-        return f, K, new, eps, held
+        return f, K, new, eps, held, D
 
 
 def step_grid(d_max: float, n_steps: int, ref_mm: float = 120.0) -> np.ndarray:
@@ -212,10 +212,12 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     ``load_N`` plus diagnostics (``steps``, ``iterations``, ``cuts``, ``worst_residual_N`` of
     accepted steps, ``loose_steps`` accepted at ``LOOSE_RTOL``, ``branch_mismatch`` = most points whose converged branch disagreed with
     the frozen one after the last pass of a step, ``held_points`` = most integration points held on the branch boundary
-    I1 = 0 in an accepted step, ``time_s``, ``n_dof``) and, if ``midspan``, the Fig. 22
+    I1 = 0 in an accepted step, ``unstable_points`` = most points with an indefinite material
+    tangent in an accepted step (:func:`fe_material.indefinite`), ``time_s``, ``n_dof``) and, if ``midspan``, the Fig. 22
     through-height distribution next to midspan. A step that cannot be converged even after
     cuts raises ``RuntimeError``, or with ``allow_partial`` ends the curve there: loads beyond
-    are NaN and ``stopped_at_mm`` says where.
+    are NaN, ``stopped_at_mm`` says where and ``stop_reason`` what the last converged state
+    shows (points held on I1 = 0 or inside a narrow band with an indefinite tangent).
     """
     if roller not in ("node", "patch", "hinged"):
         raise ValueError(f"roller must be 'node', 'patch' or 'hinged', got {roller!r}")
@@ -240,7 +242,8 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     snaps = {}
     d_now = 0.0
     stats = dict(steps=0, iterations=0, cuts=0, worst_residual_N=0.0, held_points=0,
-                 branch_mismatch=0, loose_steps=0, stopped_at_mm=np.nan)
+                 branch_mismatch=0, loose_steps=0, unstable_points=0, stopped_at_mm=np.nan,
+                 stop_reason="")
     # sharp switch without offset: the update is discontinuous at I1 = 0 (shear states at the
     # neutral axis), so freeze the weights per Newton solve; with the prestress offset (boundary
     # hold) or a transition band the update is continuous and the converged-stress rule is
@@ -248,7 +251,8 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     freeze = (law.i1_offset_MPa == 0.0 and law.pc_MPa + law.pt_MPa == 0.0
               and not elastic_only)
     weight = law.tension_weight(np.full(m, law.i1_offset_MPa)) if freeze else None
-    f, K, _, _, _ = model.evaluate(U, state, weight)
+    f, K, _, _, _, _ = model.evaluate(U, state, weight)
+    last = None  # last accepted Newton result (for the diagnosis when a step cannot converge)
     ti = 0
     step = np.inf
     min_step = 1e-4 * max(dmax, 1e-9) / max(n_steps, 1)
@@ -276,12 +280,17 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
                 if not allow_partial:
                     raise RuntimeError(f"JC-p FE: no convergence at d = {d_next} mm after "
                                        "step cuts")
+                stats["stop_reason"] = _stop_reason(law, last, elastic_only)
                 log.warning("JC-p FE: no convergence beyond d = %.4g mm after step cuts; "
-                            "loads beyond are NaN", d_now)
+                            "loads beyond are NaN. %s", d_now, stats["stop_reason"])
                 stats["stopped_at_mm"] = d_now
                 break
             continue
         U, state, K = res["U"], res["state"], res["K"]
+        last = res
+        if not elastic_only:
+            stats["unstable_points"] = max(stats["unstable_points"], int(np.count_nonzero(
+                indefinite(res["D"], law.E_MPa))))
         weight = _consistent_weight(law, state[0], res["held"]) if freeze else None
         stats["branch_mismatch"] = max(stats["branch_mismatch"], mismatch)
         stats["loose_steps"] += int(res["loose"])
@@ -308,6 +317,35 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     return out
 
 
+def _stop_reason(law: UniaxialLaw, res, elastic_only) -> str:
+    """Why the path may end: the points of the last converged state with an indefinite tangent.
+
+    Plane stress, J2 flow: a point held on I1 = 0 absorbs an in-plane volumetric stretch by a
+    deviatoric flow that relaxes its deviatoric stress, and a point inside a transition band
+    narrower than about (R- - R+)/3 loses radius faster than its stress falls; both give a
+    material tangent with a negative eigenvalue (``fe_material.indefinite``), the structure's
+    tangent becomes indefinite and the equilibrium path can end under displacement control.
+    """
+    if res is None or elastic_only:
+        return "No step was converged."
+    bad = indefinite(res["D"], law.E_MPa)
+    if not bad.any():
+        return "The last converged state has no point with an indefinite material tangent."
+    At, Bt, nt, Ac, Bc, nc, off, pc, pt = law.constants
+    st, eb = res["state"][0], res["state"][2]
+    w = law.tension_weight(st[:, 0] + st[:, 1] + off)
+    in_band = bad & (w > 0.0) & (w < 1.0) & (pc + pt > 0.0)
+    msg = (f"At the last converged state the plane-stress material tangent is indefinite at "
+           f"{int(bad.sum())} integration points ({int(np.count_nonzero(bad & res['held']))} "
+           f"held on I1 = 0, {int(in_band.sum())} inside the transition band): the equilibrium "
+           "path is unstable there (docs/jcp.md).")
+    if in_band.any():
+        gap = np.max(((Ac + Bc * eb**nc) - (At + Bt * eb**nt))[in_band])
+        msg += (f" The band PC + PT = {1e3 * (pc + pt):.3g} kPa is narrower than "
+                f"(R- - R+)/3 = {1e3 * gap / 3.0:.3g} kPa at the plastic strain of those points.")
+    return msg
+
+
 def _consistent_weight(law: UniaxialLaw, stress, held):
     """Tension weight of converged stresses (held on I1 = 0: the tension branch they left)."""
     w = law.tension_weight(stress[:, 0] + stress[:, 1] + law.i1_offset_MPa)
@@ -324,7 +362,7 @@ def _newton(model: _Model, U0, state0, K0, d0, d1, rtol, max_iter, weight=None, 
         U = U0 + g * dd + T @ spla.spsolve(Kzz, -(TT @ (K0 @ (g * dd))))
     prev, dU, best = np.inf, None, None
     for it in range(1, max_iter + 1):
-        f, K, state, eps, held = model.evaluate(U, state0, weight)
+        f, K, state, eps, held, D = model.evaluate(U, state0, weight)
         R = TT @ f
         scale = max(abs(float(g @ f)), 1e-9 * model.law.E_MPa * 1.0)
         rnorm = float(np.linalg.norm(R))
@@ -332,7 +370,7 @@ def _newton(model: _Model, U0, state0, K0, d0, d1, rtol, max_iter, weight=None, 
             return {"converged": False, "iterations": it}
         rmax = float(np.max(np.abs(R), initial=0.0))
         out = {"converged": True, "iterations": it, "U": U, "state": state, "K": K, "f": f,
-               "eps": eps, "residual_N": rmax, "held": held, "loose": False}
+               "eps": eps, "residual_N": rmax, "held": held, "D": D, "loose": False}
         if rmax <= rtol * scale:
             return out
         if rmax <= LOOSE_RTOL * scale and (best is None or rmax < best["residual_N"]):

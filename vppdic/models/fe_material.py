@@ -187,6 +187,19 @@ def return_map(strain, eps_p, ebar, law, nu: float, *, weight=None, tol: float =
     return stress, ep, eb, tangent, plastic, held
 
 
+def indefinite(tangent: np.ndarray, E: float) -> np.ndarray:
+    """Points whose material tangent admits negative second-order work (``(m,)`` bool).
+
+    True where the symmetric part of the ``(m, 3, 3)`` tangent has an eigenvalue below
+    ``-1e-9 E``: a strain increment exists for which ``d sigma : d eps < 0`` (Hill's
+    stability condition fails). Measured for JC-p in plane stress: points held on I1 = 0
+    (prestress) and points inside a narrow transition band (see ``docs/jcp.md``).
+    """
+    t = np.asarray(tangent, float)
+    sym = 0.5 * (t + np.swapaxes(t, -1, -2))
+    return np.linalg.eigvalsh(sym)[..., 0] < -1e-9 * E
+
+
 def _slopes(law, ebar, i1, weight=None):
     """dR/d ebar and dR/d I1 at the converged state (band-weighted; frozen: R_I = 0)."""
     At, Bt, nt, Ac, Bc, nc, _off, pc, pt = law.constants

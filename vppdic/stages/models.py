@@ -93,6 +93,10 @@ def model_curves(t: dict, config: ModelsConfig, cards_dir=None) -> xr.Dataset:
     for w in jcp_warnings:
         log.warning("%s: %s", t["test_id"], w)
     p_jcp = jcp.load_displacement(d, **jkw)
+    ends = _curve_end_warning(d, p_jcp, str(config.jcp_solver))
+    if ends:
+        log.warning("%s: %s", t["test_id"], ends)
+        jcp_warnings.append(ends)
     d_prof = np.array([f * d[-1] for f in PROFILE_FRACTIONS])
     prof = jcp.midspan_distribution(d_prof, **jkw)
 
@@ -142,6 +146,18 @@ def model_curves(t: dict, config: ModelsConfig, cards_dir=None) -> xr.Dataset:
         "jcp_warnings": json.dumps(jcp_warnings),
     })
     return ds
+
+
+def _curve_end_warning(d, load, solver: str) -> str:
+    """Message when the JC-p curve ends before the last displacement (NaN beyond), else ''."""
+    d, load = np.asarray(d, float), np.asarray(load, float)
+    if not np.isnan(load).any():
+        return ""
+    ok = d[np.isfinite(load)]
+    return (f"JC-p ({solver} solver) curve ends at {ok.max() if ok.size else 0.0:g} mm of "
+            f"{d.max():g} mm (NaN beyond): points on the branch switch (held on I1 = 0 or inside "
+            "a narrow transition band) have an indefinite plane-stress tangent there; the fibre "
+            "solver runs on (docs/jcp.md)")
 
 
 def run_models(ingest_nc, out_nc, *, config: ModelsConfig, cards_dir=None) -> Path:

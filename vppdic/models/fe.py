@@ -39,7 +39,8 @@ import scipy.sparse.linalg as spla
 from scipy.interpolate import PchipInterpolator
 
 from vppdic.mechanics.fourpoint import shear_span_mm
-from vppdic.models.fe_material import elastic_matrix, indefinite, return_map
+from vppdic.models.fe_material import (elastic_matrix, indefinite, instability_report,
+                                       return_map)
 from vppdic.models.jcp_law import UniaxialLaw
 
 log = logging.getLogger(__name__)
@@ -280,7 +281,10 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
                 if not allow_partial:
                     raise RuntimeError(f"JC-p FE: no convergence at d = {d_next} mm after "
                                        "step cuts")
-                stats["stop_reason"] = _stop_reason(law, last, elastic_only)
+                stats["stop_reason"] = ("No step was converged." if last is None or elastic_only
+                                        else instability_report(law, last["state"][0],
+                                                                last["state"][2], last["held"],
+                                                                last["D"]))
                 log.warning("JC-p FE: no convergence beyond d = %.4g mm after step cuts; "
                             "loads beyond are NaN. %s", d_now, stats["stop_reason"])
                 stats["stopped_at_mm"] = d_now
@@ -315,35 +319,6 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     if midspan:
         out["midspan"] = _midspan(model, d_req, snaps, out["load_N"])
     return out
-
-
-def _stop_reason(law: UniaxialLaw, res, elastic_only) -> str:
-    """Why the path may end: the points of the last converged state with an indefinite tangent.
-
-    Plane stress, J2 flow: a point held on I1 = 0 absorbs an in-plane volumetric stretch by a
-    deviatoric flow that relaxes its deviatoric stress, and a point inside a transition band
-    narrower than about (R- - R+)/3 loses radius faster than its stress falls; both give a
-    material tangent with a negative eigenvalue (``fe_material.indefinite``), the structure's
-    tangent becomes indefinite and the equilibrium path can end under displacement control.
-    """
-    if res is None or elastic_only:
-        return "No step was converged."
-    bad = indefinite(res["D"], law.E_MPa)
-    if not bad.any():
-        return "The last converged state has no point with an indefinite material tangent."
-    At, Bt, nt, Ac, Bc, nc, off, pc, pt = law.constants
-    st, eb = res["state"][0], res["state"][2]
-    w = law.tension_weight(st[:, 0] + st[:, 1] + off)
-    in_band = bad & (w > 0.0) & (w < 1.0) & (pc + pt > 0.0)
-    msg = (f"At the last converged state the plane-stress material tangent is indefinite at "
-           f"{int(bad.sum())} integration points ({int(np.count_nonzero(bad & res['held']))} "
-           f"held on I1 = 0, {int(in_band.sum())} inside the transition band): the equilibrium "
-           "path is unstable there (docs/jcp.md).")
-    if in_band.any():
-        gap = np.max(((Ac + Bc * eb**nc) - (At + Bt * eb**nt))[in_band])
-        msg += (f" The band PC + PT = {1e3 * (pc + pt):.3g} kPa is narrower than "
-                f"(R- - R+)/3 = {1e3 * gap / 3.0:.3g} kPa at the plastic strain of those points.")
-    return msg
 
 
 def _consistent_weight(law: UniaxialLaw, stress, held):

@@ -200,6 +200,32 @@ def indefinite(tangent: np.ndarray, E: float) -> np.ndarray:
     return np.linalg.eigvalsh(sym)[..., 0] < -1e-9 * E
 
 
+def instability_report(law, stress, ebar, held, tangent) -> str:
+    """Which converged points have an indefinite tangent (:func:`indefinite`), and why.
+
+    Plane stress, J2 flow: a point held on I1 = 0 absorbs an in-plane volumetric stretch by a
+    deviatoric flow that relaxes its deviatoric stress, and a point inside a transition band
+    narrower than about (R- - R+)/3 loses radius faster than its stress falls; both give a
+    tangent with a negative eigenvalue, the structure's tangent becomes indefinite and the
+    equilibrium path can end under displacement control (``docs/jcp.md``).
+    """
+    bad = indefinite(tangent, law.E_MPa)
+    if not bad.any():
+        return "The last converged state has no point with an indefinite material tangent."
+    At, Bt, nt, Ac, Bc, nc, off, pc, pt = law.constants
+    w = law.tension_weight(stress[:, 0] + stress[:, 1] + off)
+    in_band = bad & (w > 0.0) & (w < 1.0) & (pc + pt > 0.0)
+    msg = (f"At the last converged state the plane-stress material tangent is indefinite at "
+           f"{int(bad.sum())} integration points ({int(np.count_nonzero(bad & held))} held on "
+           f"I1 = 0, {int(in_band.sum())} inside the transition band): the equilibrium path is "
+           "unstable there (docs/jcp.md).")
+    if in_band.any():
+        gap = np.max(((Ac + Bc * ebar**nc) - (At + Bt * ebar**nt))[in_band])
+        msg += (f" The band PC + PT = {1e3 * (pc + pt):.3g} kPa is narrower than "
+                f"(R- - R+)/3 = {1e3 * gap / 3.0:.3g} kPa at the plastic strain of those points.")
+    return msg
+
+
 def _slopes(law, ebar, i1, weight=None):
     """dR/d ebar and dR/d I1 at the converged state (band-weighted; frozen: R_I = 0)."""
     At, Bt, nt, Ac, Bc, nc, _off, pc, pt = law.constants

@@ -316,7 +316,7 @@ def test_fibre_p90_independent_of_requested_grid_and_converged_in_steps(opt):
     assert abs(steps[0] / steps[-1] - 1) < 0.005 and abs(steps[1] / steps[-1] - 1) < 0.002
 
 
-@pytest.mark.parametrize("opt", [0, 1])
+@pytest.mark.parametrize("opt", [0, 1, 2, 3])
 def test_fe_p90_independent_of_requested_grid_and_converged_in_steps(opt):
     law = law_at(91.0, E91, **OPTIONS[opt])
     kw = dict(mesh_mm=8.0, **GEOM)

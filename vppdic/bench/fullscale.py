@@ -162,6 +162,7 @@ def _worker(stage: Stage, values: dict[str, Any], config: dict[str, Any], conn) 
 
 def run_stage(stage: Stage, values: dict[str, Any], config: dict[str, Any],
               frames: int) -> Result:
+    load_before = os.getloadavg()[0]
     ctx = mp.get_context("spawn")
     parent, child = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_worker, args=(stage, values, config, child))
@@ -174,7 +175,8 @@ def run_stage(stage: Stage, values: dict[str, Any], config: dict[str, Any],
     proc.join()
     if proc.exitcode not in (0, None) and status == "ok":
         status, message = "failed", f"worker exit code {proc.exitcode}"
-    return Result(stage.name, frames, status, seconds, peak, message)
+    load = {"load_avg_1min_before": load_before, "load_avg_1min_after": os.getloadavg()[0]}
+    return Result(stage.name, frames, status, seconds, peak, message, extra=load)
 
 
 def linear_fit(frames: list[int], seconds: list[float]) -> tuple[float, float]:
@@ -276,7 +278,9 @@ def _fmt(res: Result) -> str:
     per_frame = next((s.per_frame for s in (*STAGES, SYNTH) if s.name == res.stage), False)
     fps = (f"{res.frames / res.seconds:7.2f} frames/s" if per_frame and res.seconds > 0
            else " " * 16)
-    return f"{res.seconds:8.2f} s  {fps}  peak {res.peak_rss_mb:7.0f} MB"
+    load = res.extra.get("load_avg_1min_before"), res.extra.get("load_avg_1min_after")
+    at = f"  load {load[0]:.1f}-{load[1]:.1f}" if None not in load else ""
+    return f"{res.seconds:8.2f} s  {fps}  peak {res.peak_rss_mb:7.0f} MB{at}"
 
 
 def summarise(results: list[Result], frames: list[int]) -> dict[str, Any]:

@@ -34,6 +34,27 @@ def test_row_paths_bitwise_equal(coef, kind, ux, vx):
         assert np.array_equal(got, _scalar(coef, px, py, kind))
 
 
+def test_one_step_rows_bitwise_equal_to_runs():
+    """Rows that cross one pixel boundary each way (small rotation and stretch) take the
+    5 x 5 one-step path: bitwise the values of the run-by-run evaluation, for 2000 random
+    affine rows."""
+    rng = np.random.default_rng(0)
+    c = interp.coefficients(T.render((200, 200), seed=8), interp.BSPLINE3)
+    dx = np.arange(-12, 13, dtype=np.float64)
+    taken = 0
+    for _ in range(2000):
+        x0, y0 = rng.uniform(20, 170, 2)
+        px = x0 + (1.0 + rng.uniform(-0.03, 0.03)) * dx
+        py = y0 + rng.uniform(-0.04, 0.04) * dx
+        runs, one = np.empty(25), np.empty(25)
+        interp._row_runs(c, px, py, 25, interp.BSPLINE3, runs)
+        if interp._one_step_bspline(c, px, py, 25, one):
+            taken += 1
+            assert np.array_equal(one, runs)
+        assert np.array_equal(runs, _scalar(c, px, py, interp.BSPLINE3))
+    assert taken > 1000
+
+
 def test_reference_hessian_is_sd_transpose_sd(coef):
     """Hessian from row moments equals sum sd sd^T with sd = (f_x, f_x dx, f_x dy, f_y, ...)."""
     nodes = interp.node_values(coef, interp.BSPLINE3, 12)

@@ -305,7 +305,65 @@ def _block_bspline(c, px, py, nrows, m, g):
                                 c[iy + 1, ix - 1:ix + m + 2], c[iy + 2, ix - 1:ix + m + 2],
                                 px[o:o + m], py[o:o + m], g[o:o + m], m, fx0, fy0):
                 continue
+        elif _one_step_bspline(c, px[o:o + m], py[o:o + m], m, g[o:o + m]):
+            continue
         _row_runs(c, px[o:o + m], py[o:o + m], m, BSPLINE3, g[o:o + m])
+
+
+@nb.njit(cache=True, inline="always")
+def _pad5(w0, w1, w2, w3, e):
+    """Four tap weights placed at offset e (0 or 1) among five; B-spline weights are >= 0,
+    so the zero-weight products are exact zeros and every sum equals the four-tap one."""
+    f = 1.0 - e
+    return f * w0, f * w1 + e * w0, f * w2 + e * w1, f * w3 + e * w2, e * w3
+
+
+@nb.njit(cache=True)
+def _one_step_bspline(c, pr, qr, m, gr):
+    """A row whose stencil moves by at most one column (beyond its own pixel step) and one
+    row along it - one pixel-boundary crossing each way, the common case for subsets with
+    small rotation or stretch: every pixel is evaluated with a 5 x 5 stencil in which its
+    own 4 x 4 weights sit at its offset and the rest are zero, in one vectorised pass. The
+    sums are those of the 4 x 4 path term by term (leading and trailing zero terms are exact),
+    so the values are bitwise those of :func:`_row_runs`. False (nothing written) if the row
+    needs more than one step, or the 5 x 5 stencil would leave the array."""
+    rows, cols = c.shape
+    e = m - 1
+    ax = np.floor(pr[0])
+    bx = np.floor(pr[e]) - e
+    ay = np.floor(qr[0])
+    by = np.floor(qr[e])
+    x0 = min(ax, bx)
+    y0 = min(ay, by)
+    if max(ax, bx) - x0 > 1.0 or max(ay, by) - y0 > 1.0:
+        return False
+    iy = int(y0)
+    ix = int(x0)
+    if iy < 1 or iy + 3 > rows - 1 or ix < 1 or ix + m + 2 > cols - 1:
+        return False
+    c0 = c[iy - 1, ix - 1:ix + m + 3]
+    c1 = c[iy, ix - 1:ix + m + 3]
+    c2 = c[iy + 1, ix - 1:ix + m + 3]
+    c3 = c[iy + 2, ix - 1:ix + m + 3]
+    c4 = c[iy + 3, ix - 1:ix + m + 3]
+    bad = 0
+    for k in range(m):
+        fx = np.floor(pr[k])
+        fy = np.floor(qr[k])
+        ex = fx - (x0 + k)
+        ey = fy - y0
+        bad |= (ex < 0.0) | (ex > 1.0) | (ey < 0.0) | (ey > 1.0)
+        wx0, wx1, wx2, wx3 = _w_bspline(pr[k] - fx)
+        wy0, wy1, wy2, wy3 = _w_bspline(qr[k] - fy)
+        X0, X1, X2, X3, X4 = _pad5(wx0, wx1, wx2, wx3, ex)
+        Y0, Y1, Y2, Y3, Y4 = _pad5(wy0, wy1, wy2, wy3, ey)
+        r0 = X0 * c0[k] + X1 * c0[k + 1] + X2 * c0[k + 2] + X3 * c0[k + 3] + X4 * c0[k + 4]
+        r1 = X0 * c1[k] + X1 * c1[k + 1] + X2 * c1[k + 2] + X3 * c1[k + 3] + X4 * c1[k + 4]
+        r2 = X0 * c2[k] + X1 * c2[k + 1] + X2 * c2[k + 2] + X3 * c2[k + 3] + X4 * c2[k + 4]
+        r3 = X0 * c3[k] + X1 * c3[k + 1] + X2 * c3[k + 2] + X3 * c3[k + 3] + X4 * c3[k + 4]
+        r4 = X0 * c4[k] + X1 * c4[k + 1] + X2 * c4[k + 2] + X3 * c4[k + 3] + X4 * c4[k + 4]
+        gr[k] = Y0 * r0 + Y1 * r1 + Y2 * r2 + Y3 * r3 + Y4 * r4
+    return bad == 0
 
 
 @nb.njit(cache=True)

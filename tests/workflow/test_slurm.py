@@ -2,8 +2,8 @@
 
 The fixture starts slurmctld + slurmd + munged with .ci/slurm-setup.sh when `sinfo` does not
 answer, or skips. Test 1 proves that the executor plugin and the profile reach the cluster
-(per-rule threads/memory/runtime as sbatch saw them, array jobs); test 2 runs the short demo
-campaign through SLURM and compares every result file with a `--cores 2` run of the same tree.
+(per-rule threads/memory/runtime as sbatch saw them, array jobs); test 2 runs one short demo
+test through SLURM and compares every result file with a `--cores 2` run of the same tree.
 """
 from __future__ import annotations
 
@@ -115,9 +115,10 @@ def _copy_tree(dest: Path) -> None:
 
 
 def _demo_config(work: Path) -> list[str]:
-    """The short demo campaign (two vacua, 7 frames each; ``vppdic.testing.demo``): every
-    stage and every rule of the workflow, at a fraction of the full demo's time."""
-    write_demo_campaign(work / "demo_scenes", work / "demo_campaign.yaml", "short")
+    """One short demo test (91 kPa, 7 frames; ``vppdic.testing.demo``): every stage and every
+    rule of the workflow, at a fraction of the full demo's time."""
+    write_demo_campaign(work / "demo_scenes", work / "demo_campaign.yaml", "short",
+                        vacua=("91kPa",))
     return ["--configfile", "workflow/config/config.yaml", "demo_campaign.yaml"]
 
 

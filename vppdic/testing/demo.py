@@ -18,17 +18,20 @@ SHORT_FRAMES = 7
 
 
 def write_demo_campaign(scenes_dir: str | Path, config_yaml: str | Path,
-                        mode: str = "short") -> list[str]:
-    """Copy the demo scenes (shortened for ``mode="short"``) to ``scenes_dir`` and write a
-    config overlay ``config_yaml`` that runs exactly them (``campaign.scenes_dir``); returns
-    the scene names."""
+                        mode: str = "short", vacua: tuple[str, ...] = SHORT_VACUA) -> list[str]:
+    """Copy the demo scenes (shortened for ``mode="short"``: the scenes ending in one of
+    ``vacua``, e.g. ``("91kPa",)``) to ``scenes_dir`` and write a config overlay
+    ``config_yaml`` that runs exactly them (``campaign.scenes_dir``); returns the scene
+    names."""
     if mode not in MODES:
         raise ValueError(f"mode {mode!r}: use one of {MODES}")
     out = Path(scenes_dir).resolve()
     out.mkdir(parents=True, exist_ok=True)
     names = sorted(p.stem for p in resources.scenes_dir().glob("demo-*.yaml"))
     if mode == "short":
-        names = [n for n in names if n.endswith(SHORT_VACUA)]
+        names = [n for n in names if n.endswith(tuple(vacua))]
+        if not names:
+            raise ValueError(f"vacua={vacua!r}: no demo scene ends with any of them")
     for name in names:
         scene = yaml.safe_load(resources.scene_path(name).read_text(encoding="utf-8"))
         if mode == "short":

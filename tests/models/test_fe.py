@@ -50,14 +50,15 @@ def test_elastic_branch_vs_euler_bernoulli_and_timoshenko(law):
 
 
 E_AT = {23.0: 2.5, 52.0: 5.0, 75.0: 7.5, 91.0: E91}  # Table II EI_i / I [MPa]
+#: A transition band above its stability limit 2 (R- - R+)/3 at every plastic strain these
+#: curves reach (<= 0.19 at L = 480 mm, limit <= 216 kPa); docs/jcp.md
+WIDE = (100.0, 250.0)
+#: A band far below it (7 kPa against 56-307 kPa): the hard case of the last test
+NARROW = (2.0, 5.0)
 OPTIONS = {"eq32": dict(), "prestress": dict(prestress=True),
-           "band": dict(transition_kPa=(2.0, 5.0)),
-           "prestress+band": dict(prestress=True, transition_kPa=(2.0, 5.0))}
-
-
-CASES = [(v, o) for v in (23.0, 52.0, 75.0, 91.0) for o in OPTIONS if o != "band"] + [
-    (91.0, "band")]  # band alone at 23-75 kPa: see
-# test_fe_band_alone_inviscid_stops_and_the_regularised_path_goes_on
+           "band": dict(transition_kPa=WIDE),
+           "prestress+band": dict(prestress=True, transition_kPa=WIDE)}
+CASES = [(v, o) for v in (23.0, 52.0, 75.0, 91.0) for o in OPTIONS]
 
 
 @pytest.mark.parametrize("vac, option", CASES)
@@ -70,6 +71,10 @@ def test_fe_agrees_with_fibre_within_2_percent(vac, option):
     P_f = fibre.load_displacement(d, law, **GEOM)
     np.testing.assert_allclose(r["load_N"], P_f, rtol=0.02)
     assert r["worst_residual_N"] < 1e-3 * max(P_f)  # Newton residual stored and bounded
+    if option.endswith("band"):  # a well-posed band: no softening point, no warning
+        assert r["unstable_points"] == 0 and np.isnan(r["fold_at_mm"])
+        eb = fibre.midspan_distribution([90.0], law, **GEOM)["plastic_strain"].max()
+        assert jcp.band_warnings(law, eb) == []
 
 
 def test_roller_model_sensitivity_is_bounded(law):
@@ -105,15 +110,18 @@ def test_public_api_fe_solver(law):
         fe.solve([1.0], law, roller="cylinder", **GEOM)
 
 
-def test_fe_band_alone_inviscid_stops_and_the_regularised_path_goes_on():
-    # a band narrower than (R- - R+)/3 makes the compression-side return non-unique (the radius
-    # falls faster than the stress as the point moves towards tension): the inviscid FE path
-    # folds there and ends (NaN beyond); the loads before it still agree with the fibre beam
-    law = law_at(52.0, 5.0, transition_kPa=(2.0, 5.0))
+def test_fe_narrow_band_inviscid_stops_and_the_regularised_path_goes_on():
+    # a band narrower than 2 (R- - R+)/3 makes the return non-unique for some plane-stress
+    # states (the radius falls faster than the stress as the point moves towards tension): the
+    # law is warned, the inviscid FE path folds and ends (NaN beyond); the loads before it
+    # still agree with the fibre beam
+    law = law_at(52.0, 5.0, transition_kPa=NARROW)
     d = [3.0, 10.0, 60.0]
     kw = dict(mesh_mm=6.0, n_steps=15, allow_partial=True, **GEOM)
     r = fe.solve(d, law, viscosity_s=0.0, **kw)
     P_f = fibre.load_displacement(d, law, **GEOM)
+    eb = fibre.midspan_distribution([60.0], law, **GEOM)["plastic_strain"].max()
+    assert len(jcp.band_warnings(law, eb)) == 1
     assert 10.0 < r["stopped_at_mm"] < 60.0 and np.isnan(r["load_N"][2])
     np.testing.assert_allclose(r["load_N"][:2], P_f[:2], rtol=0.02)
     # the stop names its cause: band points whose material tangent is indefinite

@@ -117,6 +117,44 @@ def test_transition_band_blends_radii_linearly_in_mean_stress():
         law_at(91, E91, transition_kPa=(-1.0, 0.0))
 
 
+def _perfectly_plastic(pc_kPa, pt_kPa, At=0.005, Ac=0.035):
+    """Both radii constant (B = 0): R- - R+ = 30 kPa at every plastic strain."""
+    return jcp.UniaxialLaw(5.0, (At, Ac), (0.0, 0.0), (1.0, 1.0), 0.0, pc_kPa / 1e3, pt_kPa / 1e3)
+
+
+def test_band_stability_limit_is_where_the_return_stops_being_unique():
+    # on the compression side of the band the return moves I1 towards 0 and the radius falls;
+    # the residual q - R must fall along the return for a unique root. Equibiaxial plane
+    # stress (q = |I1|/2, the worst state): d(q - R)/ds = -1 + 2 (R- - R+) / (3 (PC + PT)),
+    # so the limit is 2 (R- - R+)/3 = 20 kPa; uniaxial (q = |I1|): half of it
+    from vppdic.models.fe_material import von_mises
+    limit = 2e3 * (0.035 - 0.005) / 3
+    assert jcp.band_stability_limit_kPa(_perfectly_plastic(10, 10), 0.3) == pytest.approx(
+        limit, rel=1e-12)
+    for state, need in (("equibiaxial", limit), ("uniaxial", limit / 2)):
+        for width, unique in ((1.01 * need, True), (0.99 * need, False)):
+            law = _perfectly_plastic(0.5 * width, 0.5 * width)
+            n_dir = (1.0, 1.0) if state == "equibiaxial" else (1.0, 0.0)
+            s = np.linspace(-3 * law.pc_MPa / sum(n_dir), 0.0, 201)[:-1]  # I1/3 in [-pc, 0)
+            stress = np.stack([s * n_dir[0], s * n_dir[1], 0 * s], axis=1)
+            phi = von_mises(stress) - law.radius(0.0, stress[:, 0] + stress[:, 1])
+            assert np.all(np.diff(phi) < 0) == unique  # s rises towards 0 along the return
+    # Table V: 2/3 of the largest gap over 0 ... ebar (the gap grows with plastic strain)
+    law = law_at(52, 5.0, transition_kPa=(2.0, 5.0))
+    gap = yield_stress(0.05, 52, "-") - yield_stress(0.05, 52, "+")
+    assert jcp.band_stability_limit_kPa(law, 0.05) == pytest.approx(2e3 * gap / 3, rel=1e-12)
+    assert jcp.band_stability_limit_kPa(law_at(1.0, 2.0), 1e-4) == 0.0  # R+ > R- at 1 kPa
+    with pytest.raises(ValueError, match="plastic_strain"):
+        jcp.band_stability_limit_kPa(law, -0.1)
+
+
+def test_band_warning_only_below_the_stability_limit():
+    warn = jcp.band_warnings(law_at(52, 5.0, transition_kPa=(2.0, 5.0)), 0.05)
+    assert len(warn) == 1 and "PC + PT = 7 kPa" in warn[0] and "66.2 kPa" in warn[0]
+    assert jcp.band_warnings(law_at(52, 5.0, transition_kPa=(100.0, 250.0)), 0.2) == []
+    assert jcp.band_warnings(law_at(52, 5.0), 0.2) == []  # no band, Eq. 32 as printed
+
+
 def test_band_return_lands_on_the_blended_radius_of_the_converged_stress():
     law = law_at(52, 5.0, transition_kPa=(5.0, 5.0))
     for eps in (0.004, 0.02, -0.003, -0.03):

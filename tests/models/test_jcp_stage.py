@@ -48,7 +48,8 @@ def test_stage_reads_the_card_of_its_cards_dir_and_passes_options(tmp_path):
     out = run_models(_ingest(tmp_path / "in.nc", 52.0), tmp_path / "out.nc", config=cfg,
                      cards_dir=cards)
     with xr.open_dataset(out, engine="h5netcdf") as ds:
-        assert len(json.loads(ds.attrs["jcp_warnings"])) == 1  # 52 kPa is outside 60-101
+        warnings = json.loads(ds.attrs["jcp_warnings"])
+        assert len([w for w in warnings if "60-101 kPa" in w]) == 1  # 52 kPa is outside 60-101
         np.testing.assert_array_equal(ds.attrs["jcp_transition_kPa"], [2.0, 5.0])
         card = jcp.load_card(cards / "jcp.yaml")
         ref = jcp.load_displacement(ds["displacement_mm"].values, card=card, E_MPa=5.0,
@@ -82,6 +83,30 @@ def test_fe_curve_that_ends_early_is_warned_and_the_regularised_one_is_complete(
         assert np.all(np.isfinite(ds["jcp_load_N"].values))
         assert not [w for w in json.loads(ds.attrs["jcp_warnings"]) if "ends at" in w]
         assert ds.attrs["jcp_fe_viscosity_s"] == 1.0
+
+
+@pytest.mark.parametrize("solver", ["fibre", "fe"])
+def test_narrow_transition_band_is_warned_a_wide_one_is_not(tmp_path, solver):
+    # a band narrower than 2 (R- - R+)/3 at the largest midspan plastic strain of the curve
+    # is a softening, ill-posed material: warned in jcp_warnings, with the limit stored
+    for band, warned in (((2.0, 5.0), True), ((100.0, 250.0), False)):
+        cfg = ModelsConfig.from_mapping({"n_curve_points": 6, "jcp_n_fibres": 40,
+                                         "jcp_solver": solver, "jcp_mesh_mm": 20.0,
+                                         "jcp_transition_pc_kPa": band[0],
+                                         "jcp_transition_pt_kPa": band[1]})
+        out = run_models(_ingest(tmp_path / "in.nc", 52.0), tmp_path / f"{band[0]}.nc",
+                         config=cfg, cards_dir=CARDS)
+        with xr.open_dataset(out, engine="h5netcdf") as ds:
+            found = [w for w in json.loads(ds.attrs["jcp_warnings"]) if "stability limit" in w]
+            limit = float(ds.attrs["jcp_transition_limit_kPa"])
+            eb = float(ds.attrs["jcp_max_plastic_strain"])
+        law = jcp.UniaxialLaw.at(52.0, 5.0, card=jcp.load_card(CARDS / "jcp.yaml"),
+                                 transition_kPa=band)
+        assert 0.005 < eb < 0.3  # plastic at 60 mm
+        assert limit == pytest.approx(jcp.band_stability_limit_kPa(law, eb), rel=1e-12)
+        assert bool(found) == warned and (limit > sum(band)) == warned
+        if warned:  # the message names the band, the limit and the plastic strain
+            assert "PC + PT = 7 kPa" in found[0] and f"{limit:.3g} kPa" in found[0]
 
 
 def test_bad_card_names_file_and_field(tmp_path):

@@ -196,8 +196,13 @@ def test_fe_tension_compression_switch_with_prestress_offset():
 # --- the branch switch past 79-90 mm (prestress), grids, vacua and spans -----------------------
 
 E_AT = {1.0: 2.0, 23.0: 2.5, 52.0: 5.0, 75.0: 7.5, 91.0: 68e5 / 6.4e5, 101.0: 11.5}
-OPTIONS = [dict(), dict(prestress=True), dict(transition_kPa=(2.0, 5.0)),
-           dict(prestress=True, transition_kPa=(2.0, 5.0))]
+#: a transition band above its stability limit 2 (R- - R+)/3 at every plastic strain of these
+#: curves (<= 329 kPa, L = 400 mm, 101 kPa, 120 mm) and one far below it (7 kPa; docs/jcp.md)
+WIDE, NARROW = (100.0, 250.0), (2.0, 5.0)
+OPTIONS = [dict(), dict(prestress=True), dict(transition_kPa=WIDE),
+           dict(prestress=True, transition_kPa=WIDE), dict(transition_kPa=NARROW),
+           dict(prestress=True, transition_kPa=NARROW)]
+WELL_POSED = range(4)
 D120 = np.linspace(0.0, 120.0, 41)
 
 
@@ -293,8 +298,9 @@ def test_fibre_finite_to_120_mm_every_vacuum_span_option(vac, span, opt):
     assert np.all(np.isfinite(P)) and P[0] == 0 and np.all(P[1:] > 0)
 
 
-@pytest.mark.parametrize("vac, opt", [(1.0, 0), (1.0, 2), (1.0, 3), (101.0, 0), (101.0, 1),
-                                      (101.0, 2), (101.0, 3)])
+@pytest.mark.parametrize("vac, opt", [(1.0, 0), (1.0, 2), (1.0, 3), (1.0, 4), (1.0, 5),
+                                      (101.0, 0), (101.0, 1), (101.0, 2), (101.0, 3),
+                                      (101.0, 4), (101.0, 5)])
 def test_fe_finite_to_120_mm_at_the_vacuum_edges(vac, opt):
     P = load_displacement([30.0, 120.0], E_MPa=E_AT[vac], vacuum_kPa=vac, solver="fe",
                           mesh_mm=10.0, **OPTIONS[opt], **_geom(560.0))
@@ -316,7 +322,7 @@ def test_fibre_p90_independent_of_requested_grid_and_converged_in_steps(opt):
     assert abs(steps[0] / steps[-1] - 1) < 0.005 and abs(steps[1] / steps[-1] - 1) < 0.002
 
 
-@pytest.mark.parametrize("opt", [0, 1, 2, 3])
+@pytest.mark.parametrize("opt", WELL_POSED)
 def test_fe_p90_independent_of_requested_grid_and_converged_in_steps(opt):
     law = law_at(91.0, E91, **OPTIONS[opt])
     kw = dict(mesh_mm=8.0, **GEOM)
@@ -326,6 +332,41 @@ def test_fe_p90_independent_of_requested_grid_and_converged_in_steps(opt):
     assert b == pytest.approx(a, rel=0.005) and c == pytest.approx(a, rel=0.01)
     fine = fe.solve([90.0], law, n_steps=24, **kw)["load_N"][0]
     assert a == pytest.approx(fine, rel=0.005)
+
+
+@pytest.mark.parametrize("vac, span", [(23.0, 480.0), (52.0, 480.0), (75.0, 480.0),
+                                       (91.0, 480.0), (52.0, 400.0), (52.0, 560.0)])
+def test_fe_with_a_well_posed_band_is_step_converged_and_agrees_with_fibre(vac, span):
+    # a band above its stability limit: no point softens, the FE path never folds (inviscid,
+    # no relaxation time involved), P(90) is converged in steps to 0.5 % and within 2 % of
+    # the fibre beam
+    law = law_at(vac, E_AT[vac], transition_kPa=WIDE)
+    kw = dict(mesh_mm=8.0, **_geom(span))
+    a = fe.solve([30.0, 90.0], law, n_steps=12, **kw)
+    fine = fe.solve([30.0, 90.0], law, n_steps=24, **kw)
+    assert a["unstable_points"] == 0 and a["viscous_points"] == 0 and np.isnan(a["fold_at_mm"])
+    np.testing.assert_allclose(a["load_N"], fine["load_N"], rtol=0.005)
+    P_f = fibre.load_displacement([30.0, 90.0], law, **_geom(span))
+    np.testing.assert_allclose(fine["load_N"], P_f, rtol=0.02)
+
+
+def test_fe_with_a_narrow_band_is_finite_grid_independent_and_warned():
+    # the hard case: a 7 kPa band at 52 kPa, L = 480 mm (limit 2 (R- - R+)/3 ~ 180 kPa at the
+    # plastic strain reached). The law is warned; the inviscid path folds and the regularised
+    # one (a viscous path past the fold, which depends on the relaxation time: not compared
+    # with the fibre beam) reaches 120 mm with finite loads, whatever displacements are asked
+    law = law_at(52.0, 5.0, transition_kPa=NARROW)
+    eb = fibre.midspan_distribution([120.0], law, **GEOM)["plastic_strain"].max()
+    warning = jcp.band_warnings(law, eb)
+    assert len(warning) == 1 and jcp.band_stability_limit_kPa(law, eb) > 20 * 7.0
+    kw = dict(mesh_mm=10.0, n_steps=15, allow_partial=True, **GEOM)
+    a = fe.solve([90.0, 120.0], law, **kw)
+    b = fe.solve([30.0, 90.0, 100.0, 120.0], law, **kw)
+    for r in (a, b):
+        assert r["fold_at_mm"] < 90.0 and r["viscous_points"] > 0 and r["stop_reason"] == ""
+        assert np.all(np.isfinite(r["load_N"])) and np.all(r["load_N"] > 0)
+    assert b["load_N"][1] == pytest.approx(a["load_N"][0], rel=0.01)
+    assert b["load_N"][3] == pytest.approx(a["load_N"][1], rel=0.01)
 
 
 def test_deflection_path_follows_a_moment_drop_exactly():

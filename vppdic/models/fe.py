@@ -157,7 +157,9 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     boundary I1 = 0 in an accepted step, ``unstable_points`` = most points with an indefinite
     inviscid material tangent in an accepted step (:func:`fe_material.indefinite`),
     ``viscous_points`` = points with the viscous update at the end, ``time_s``, ``n_dof``) and,
-    if ``midspan``, the Fig. 22 through-height distribution next to midspan. A step that cannot
+    if ``midspan``, the Fig. 22 through-height distribution next to midspan (``midspan``:
+    ``y_mm``, ``stress_MPa``, ``strain``, accumulated ``plastic_strain``, ``load_N``,
+    ``curvature_per_mm``, ``neutral_axis_mm``). A step that cannot
     be converged even after cuts (with ``viscosity_s = 0``, at a fold of the inviscid path)
     raises ``RuntimeError``, or with ``allow_partial`` ends the curve there: loads beyond are
     NaN, ``stopped_at_mm`` says where and ``stop_reason`` what the last converged state shows
@@ -301,7 +303,7 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
         d_now = d_next
         loads[d_now] = 2.0 * float(g @ res["f"])
         if midspan and np.any(np.isclose(d_req, d_now)):
-            snaps[d_now] = (state[0][:, 0].copy(), res["eps"][:, 0].copy())
+            snaps[d_now] = (state[0][:, 0].copy(), res["eps"][:, 0].copy(), state[2].copy())
         if np.isclose(d_now, targets[ti]):
             ti += 1
             step = np.inf
@@ -379,16 +381,18 @@ def _midspan(model: _Model, d_req, snaps, load_N):
     yy = y[order].reshape(-1, 2).mean(axis=1)  # pairs of points at the same height
     stress = np.full((d_req.size, yy.size), np.nan)
     strain = np.full_like(stress, np.nan)
+    ebar = np.full_like(stress, np.nan)
     for k, d in enumerate(d_req):
         if d == 0:
-            stress[k] = strain[k] = 0.0
+            stress[k] = strain[k] = ebar[k] = 0.0
             continue
         key = min(snaps, key=lambda s: abs(s - d)) if snaps else None
         if key is None or not np.isclose(key, d):
             continue
-        sx, ex = snaps[key]
+        sx, ex, eb = snaps[key]
         stress[k] = sx[gp][order].reshape(-1, 2).mean(axis=1)
         strain[k] = ex[gp][order].reshape(-1, 2).mean(axis=1)
+        ebar[k] = eb[gp][order].reshape(-1, 2).mean(axis=1)
     kappa = np.full(d_req.size, np.nan)
     na = np.full(d_req.size, np.nan)
     for k in range(d_req.size):
@@ -396,5 +400,6 @@ def _midspan(model: _Model, d_req, snaps, load_N):
             slope, icpt = np.polyfit(yy, strain[k], 1)
             kappa[k] = -slope
             na[k] = icpt / kappa[k]
-    return {"y_mm": yy, "stress_MPa": stress, "strain": strain, "load_N": load_N,
+    return {"y_mm": yy, "stress_MPa": stress, "strain": strain, "plastic_strain": ebar,
+            "load_N": load_N,
             "curvature_per_mm": kappa, "neutral_axis_mm": na}

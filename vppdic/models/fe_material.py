@@ -31,6 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vppdic.models.jcp_law import band_stability_limit_kPa
+
 _P = np.array([[2.0, -1.0, 0.0], [-1.0, 2.0, 0.0], [0.0, 0.0, 6.0]]) / 3.0
 _R2 = np.sqrt(2.0)
 _E = np.array([[1.0, 1.0, 0.0], [-1.0, 1.0, 0.0], [0.0, 0.0, _R2]]) / _R2  # eigenvectors of C, P
@@ -244,7 +246,8 @@ def instability_report(law, stress, ebar, held, tangent) -> str:
 
     Plane stress, J2 flow: a point held on I1 = 0 absorbs an in-plane volumetric stretch by a
     deviatoric flow that relaxes its deviatoric stress, and a point inside a transition band
-    narrower than about (R- - R+)/3 loses radius faster than its stress falls; both give a
+    narrower than its stability limit (:func:`jcp_law.band_stability_limit_kPa`,
+    2 (R- - R+)/3) can lose radius faster than its stress falls; both give a
     tangent with a negative eigenvalue, the structure's tangent becomes indefinite and the
     equilibrium path can end under displacement control (``docs/jcp.md``).
     """
@@ -259,9 +262,9 @@ def instability_report(law, stress, ebar, held, tangent) -> str:
            f"I1 = 0, {int(in_band.sum())} inside the transition band): the equilibrium path is "
            "unstable there (docs/jcp.md).")
     if in_band.any():
-        gap = np.max(((Ac + Bc * ebar**nc) - (At + Bt * ebar**nt))[in_band])
-        msg += (f" The band PC + PT = {1e3 * (pc + pt):.3g} kPa is narrower than "
-                f"(R- - R+)/3 = {1e3 * gap / 3.0:.3g} kPa at the plastic strain of those points.")
+        limit = band_stability_limit_kPa(law, float(np.max(ebar[in_band])))
+        msg += (f" The band PC + PT = {1e3 * (pc + pt):.3g} kPa is narrower than its stability "
+                f"limit 2 (R- - R+)/3 = {limit:.3g} kPa at the plastic strain of those points.")
     return msg
 
 

@@ -48,6 +48,7 @@ def _path_kernel(kappa, y, area, E, At, Bt, nt, Ac, Bc, nc, off, pc, pt, max_inc
     e0 = np.zeros(nk + 1)
     stress = np.zeros((nk + 1, nf))
     strain = np.zeros((nk + 1, nf))
+    ebar = np.zeros((nk + 1, nf))
     ep = np.zeros(nf)
     eb = np.zeros(nf)
     ep_t = np.zeros(nf)
@@ -102,9 +103,10 @@ def _path_kernel(kappa, y, area, E, At, Bt, nt, Ac, Bc, nc, off, pc, pt, max_inc
         ep[:] = ep_t
         eb[:] = eb_t
         stress[i, :] = st_t
+        ebar[i, :] = eb_t
         M[i] = mom * area
         e0[i] = e
-    return M, e0, stress, strain, worst
+    return M, e0, stress, strain, ebar, worst
 
 
 class Section:
@@ -185,8 +187,9 @@ def moment_curvature(kappa_per_mm, law: UniaxialLaw, *, width_mm: float, height_
     """Moment-curvature along the monotone path ``kappa_per_mm`` (increasing, > 0).
 
     Returns arrays (path points, starting with the unloaded state): ``kappa_per_mm``,
-    ``moment_Nmm``, ``centroid_strain``, ``neutral_axis_mm``; fibre ``y_mm``, ``stress_MPa``
-    and ``strain`` (n_points, n_fibres); ``worst_force_residual_N`` of the force balance.
+    ``moment_Nmm``, ``centroid_strain``, ``neutral_axis_mm``; fibre ``y_mm``; ``stress_MPa``,
+    ``strain`` and the accumulated plastic strain ``plastic_strain`` (ebar) (n_points,
+    n_fibres); ``worst_force_residual_N`` of the force balance.
     ``engine="compiled"`` runs the numba twin of :class:`Section` (same algorithm, ~50x
     faster); ``"numpy"`` the vectorised reference built on ``jcp.uniaxial_update``.
     """
@@ -198,7 +201,7 @@ def moment_curvature(kappa_per_mm, law: UniaxialLaw, *, width_mm: float, height_
         if n < 2:
             raise ValueError(f"n_fibres must be >= 2, got {n_fibres}")
         y = (np.arange(n) + 0.5) * height_mm / n - 0.5 * height_mm
-        M, e0, stress, strain, worst = _path_kernel(
+        M, e0, stress, strain, ebar, worst = _path_kernel(
             k, y, width_mm * height_mm / n, law.E_MPa, *law.constants[:3],
             *law.constants[3:], 0.01)
     elif engine == "numpy":
@@ -207,12 +210,13 @@ def moment_curvature(kappa_per_mm, law: UniaxialLaw, *, width_mm: float, height_
         e0 = np.zeros(k.size + 1)
         stress = np.zeros((k.size + 1, sec.n))
         strain = np.zeros((k.size + 1, sec.n))
+        ebar = np.zeros((k.size + 1, sec.n))
         for i, kap in enumerate(k, start=1):
             guess = e0[i - 1] if i < 3 else e0[i - 1] + (e0[i - 1] - e0[i - 2]) * (
                 (kap - k[i - 2]) / (k[i - 2] - k[i - 3]))
             M[i] = sec.advance(kap, guess)
             e0[i] = sec.eps0
-            stress[i], strain[i] = sec.stress, sec.strain
+            stress[i], strain[i], ebar[i] = sec.stress, sec.strain, sec.ebar
         y, worst = sec.y, sec.worst_force_residual_N
     else:
         raise ValueError(f"engine must be 'compiled' or 'numpy', got {engine!r}")
@@ -220,7 +224,8 @@ def moment_curvature(kappa_per_mm, law: UniaxialLaw, *, width_mm: float, height_
     with np.errstate(invalid="ignore", divide="ignore"):
         na = np.where(kk > 0, e0 / kk, np.nan)
     return {"kappa_per_mm": kk, "moment_Nmm": M, "centroid_strain": e0, "neutral_axis_mm": na,
-            "y_mm": y, "stress_MPa": stress, "strain": strain, "worst_force_residual_N": worst}
+            "y_mm": y, "stress_MPa": stress, "strain": strain, "plastic_strain": ebar,
+            "worst_force_residual_N": worst}
 
 
 def deflection_path(kappa, moment, support_span_mm: float, a_mm: float,
@@ -283,7 +288,7 @@ def _path_for(displacement_mm, law, *, width_mm, height_mm, support_span_mm, loa
         log.warning("JC-p fibre path: the deflection recedes on %d path points (snap-back); "
                     "the curve jumps at fixed displacement", int(np.count_nonzero(~keep)))
     for key in ("kappa_per_mm", "moment_Nmm", "centroid_strain", "neutral_axis_mm",
-                "stress_MPa", "strain"):
+                "stress_MPa", "strain", "plastic_strain"):
         mk[key] = mk[key][keep]
     mk["deflection_mm"] = delta[keep]
     mk["moment_drop"] = bool(np.any(np.diff(mk["moment_Nmm"]) < 0))
@@ -310,7 +315,10 @@ def load_displacement(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm,
 def midspan_distribution(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm,
                          support_span_mm, load_span_mm, n_fibres=200, n_steps=160,
                          ref_mm=120.0) -> dict:
-    """Fibre stress/strain in the constant-moment region at each displacement (Fig. 22)."""
+    """Fibre stress/strain in the constant-moment region at each displacement (Fig. 22).
+
+    Also ``plastic_strain``: the accumulated plastic strain ebar of each fibre (n_disp, n_y).
+    """
     d = np.atleast_1d(np.asarray(displacement_mm, float))
     mk = _path_for(d, law, width_mm=width_mm, height_mm=height_mm,
                    support_span_mm=support_span_mm, load_span_mm=load_span_mm,
@@ -319,12 +327,12 @@ def midspan_distribution(displacement_mm, law: UniaxialLaw, *, width_mm, height_
     j = np.clip(np.searchsorted(delta, d, side="right") - 1, 0, delta.size - 2)
     t = np.clip((d - delta[j]) / (delta[j + 1] - delta[j]), 0.0, 1.0)[:, None]
     lerp = lambda v: (1 - t) * v[j] + t * v[j + 1]  # noqa: E731
-    stress, strain = lerp(mk["stress_MPa"]), lerp(mk["strain"])
+    stress, strain, ebar = lerp(mk["stress_MPa"]), lerp(mk["strain"]), lerp(mk["plastic_strain"])
     kappa = lerp(mk["kappa_per_mm"][:, None])[:, 0]
     e0 = lerp(mk["centroid_strain"][:, None])[:, 0]
     with np.errstate(invalid="ignore", divide="ignore"):
         na = np.where(kappa > 0, e0 / kappa, np.nan)
-    return {"y_mm": mk["y_mm"], "stress_MPa": stress, "strain": strain,
+    return {"y_mm": mk["y_mm"], "stress_MPa": stress, "strain": strain, "plastic_strain": ebar,
             "load_N": np.where(d <= delta[-1], np.interp(d, delta, mk["load_N"]), np.nan),
             "curvature_per_mm": kappa,
             "neutral_axis_mm": na}

@@ -15,7 +15,9 @@ Options (all off by default, so that Eq. 32 is used as printed):
   cohesionless grain skeleton can only carry through its membrane. It brackets how much load
   the tensile capacity of the bottom fibres could add (see ``docs/jcp.md``).
 * ``transition_kPa = (pc, pt)``: linear blend of the two radii over the mean-stress band
-  ``-pc <= I1/3 <= pt`` (as LS-DYNA's tension-compression plasticity material).
+  ``-pc <= I1/3 <= pt`` (as LS-DYNA's tension-compression plasticity material). A band
+  narrower than ``(R- - R+)/3`` at the plastic strain reached is a softening (ill-posed)
+  material: :func:`band_warnings` (the models stage stores it in ``jcp_warnings``).
 """
 from __future__ import annotations
 
@@ -25,8 +27,9 @@ import numpy as np
 
 from vppdic.models import fe, fibre
 from vppdic.models.jcp_law import (  # noqa: F401  (re-exported: the law's public names)
-    CARD_PATH, BranchConstants, JcpCard, UniaxialLaw, branch_sign, law_constants, load_card,
-    range_warnings, vacuum_mpa, yield_stress, yield_stress_derivative)
+    CARD_PATH, BranchConstants, JcpCard, UniaxialLaw, band_stability_limit_kPa, band_warnings,
+    branch_sign, law_constants, load_card, range_warnings, vacuum_mpa, yield_stress,
+    yield_stress_derivative)
 from vppdic.models.jcp_update import uniaxial_update  # noqa: F401  (re-exported)
 
 log = logging.getLogger(__name__)
@@ -124,7 +127,8 @@ def midspan_distribution(displacement_mm, *, card: JcpCard, width_mm, height_mm,
 
     Same parameters as :func:`load_displacement`. Returns ``y_mm`` (n_y, up from mid-height),
     ``stress_MPa`` and ``strain`` (n_disp, n_y; load-induced, compression negative; the
-    hydrostatic -p of ``prestress`` is not included), ``load_N``, ``curvature_per_mm`` and
+    hydrostatic -p of ``prestress`` is not included), the accumulated plastic strain
+    ``plastic_strain`` (n_disp, n_y), ``load_N``, ``curvature_per_mm`` and
     ``neutral_axis_mm`` (n_disp). Zero vacuum: zeros.
     """
     d = np.atleast_1d(_displacements(displacement_mm))
@@ -134,7 +138,8 @@ def midspan_distribution(displacement_mm, *, card: JcpCard, width_mm, height_mm,
     if float(vacuum_kPa) == 0.0:
         y = (np.arange(n_fibres) + 0.5) * height_mm / n_fibres - 0.5 * height_mm
         z = np.zeros((d.size, y.size))
-        return {"y_mm": y, "stress_MPa": z, "strain": z.copy(), "load_N": np.zeros(d.size),
+        return {"y_mm": y, "stress_MPa": z, "strain": z.copy(), "plastic_strain": z.copy(),
+                "load_N": np.zeros(d.size),
                 "curvature_per_mm": np.zeros(d.size), "neutral_axis_mm": np.full(d.size, np.nan)}
     law = UniaxialLaw.at(vacuum_kPa, E_MPa, card=card, prestress=prestress,
                          transition_kPa=transition_kPa)

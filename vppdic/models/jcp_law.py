@@ -38,7 +38,9 @@ tension radius (a spurious 8-16 % moment drop).
 LS-DYNA (``*MAT_PLASTICITY_COMPRESSION_TENSION``, mat_124, whose library the paper modified),
 the radius is the compression one for a mean stress ``I1/3 <= -pc``, the tension one for
 ``I1/3 >= pt`` and the linear blend between, ``R = w R+ + (1 - w) R-`` with
-``w = (I1/3 + pc) / (pc + pt)``. ``pc = pt = 0`` is Eq. 32 as printed.
+``w = (I1/3 + pc) / (pc + pt)``. ``pc = pt = 0`` is Eq. 32 as printed. A band narrower than
+:func:`band_stability_limit_kPa` at the plastic strain reached makes the material softening
+(ill-posed); :func:`band_warnings` says so.
 """
 from __future__ import annotations
 
@@ -270,3 +272,45 @@ def branch_sign(i1) -> np.ndarray:
     the compression label expresses.
     """
     return np.where(np.asarray(i1) > 0.0, 1, -1)
+
+
+def band_stability_limit_kPa(law: UniaxialLaw, plastic_strain: float) -> float:
+    """Narrowest band ``PC + PT`` [kPa] keeping the return unique up to ``plastic_strain``.
+
+    Inside the band the radius falls by ``R- - R+`` over the mean-stress width ``PC + PT``:
+    ``dR/dI1 = -(R- - R+) / (3 (PC + PT))``. The J2 return moves I1 towards 0, on the
+    compression side of the band towards tension, so the radius falls while the stress does.
+    In plane stress (``q >= |I1| / 2``) the residual ``q - R`` of the return falls at least as
+    fast as the radius for every stress state iff ``|dR/dI1| <= 1/2`` (the worst state is
+    equibiaxial, ``q = |I1| / 2``; hardening only helps), i.e.
+    ``PC + PT >= 2 (R- - R+) / 3``; a uniaxial fibre needs half of it. ``R- - R+`` grows with
+    plastic strain (Table V), so the limit is ``2/3`` of its largest value over plastic strains
+    ``0 ... plastic_strain``. Below it the return can have several roots: a softening,
+    ill-posed material (``docs/jcp.md``). Returns 0 where ``R- <= R+`` throughout.
+    """
+    eb_max = float(plastic_strain)
+    if not (eb_max >= 0 and math.isfinite(eb_max)):
+        raise ValueError(f"plastic_strain must be finite and >= 0, got {plastic_strain!r}")
+    eb = np.linspace(0.0, eb_max, 513)
+    gap = (law.A[1] + law.B[1] * eb ** law.n[1]) - (law.A[0] + law.B[0] * eb ** law.n[0])
+    return max(2e3 * float(np.max(gap)) / 3.0, 0.0)
+
+
+def band_warnings(law: UniaxialLaw, plastic_strain: float) -> list[str]:
+    """Warning (possibly none) when the transition band is narrower than its stability limit.
+
+    ``plastic_strain`` is the largest accumulated plastic strain the curve reaches (the top
+    fibre at midspan at the last displacement). No band (PC = PT = 0): no warning.
+    """
+    width = 1e3 * (law.pc_MPa + law.pt_MPa)
+    if width == 0.0:
+        return []
+    limit = band_stability_limit_kPa(law, plastic_strain)
+    if width >= limit:
+        return []
+    return [f"JC-p transition band PC + PT = {width:.3g} kPa is narrower than its stability "
+            f"limit 2 (R- - R+)/3 = {limit:.3g} kPa at the largest plastic strain of the curve "
+            f"({float(plastic_strain):.3g}): the return can have several roots there and the "
+            "plane-stress material can soften (ill-posed). The fibre beam still gives one "
+            "converged curve; the FE curve can fold and is then a viscous path that depends on "
+            f"the relaxation time. Use PC + PT >= {limit:.3g} kPa (docs/jcp.md)"]

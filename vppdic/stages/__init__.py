@@ -11,7 +11,7 @@ CODE_VERSIONS: dict[str, str] = {
     "strain": "1",
     "profiles": "1",
     "stiffness": "2",
-    "models": "3",
+    "models": "4",
     "report": "2",
     "compare": "1",
 }

@@ -12,7 +12,9 @@ crosshead (load-point) displacement grid from 0 to the test's largest logged dis
 The JC-p card (Table V) is read here, once, from ``cards_dir/jcp.yaml`` (default: the shipped
 card) and passed to the core.
 Root attribute ``jcp_warnings``: a JSON list of strings (empty when none), e.g. a vacuum outside
-the pressure range Table V was fitted on.
+the pressure range Table V was fitted on, a transition band narrower than its stability limit
+(``jcp_transition_limit_kPa``: 2 (R- - R+)/3 at ``jcp_max_plastic_strain``, the largest
+midspan plastic strain of the curve), or a curve that ends early.
 
 Inputs taken from the test: geometry (width, height, length, spans) and the nominal vacuum from
 the ingest root attrs. From the cards: E = EI_i / I of Table II at the test's vacuum and q* of
@@ -99,6 +101,11 @@ def model_curves(t: dict, config: ModelsConfig, cards_dir=None) -> xr.Dataset:
         jcp_warnings.append(ends)
     d_prof = np.array([f * d[-1] for f in PROFILE_FRACTIONS])
     prof = jcp.midspan_distribution(d_prof, **jkw)
+    eb_max, band_limit, band = _band_check(prof, jcard, vac, E, config.jcp_prestress,
+                                           transition)
+    for w in band:
+        log.warning("%s: %s", t["test_id"], w)
+    jcp_warnings += band
 
     def var(dims, values, units, long_name, **attrs):
         return (dims, np.asarray(values, float), {"units": units, "long_name": long_name, **attrs})
@@ -143,10 +150,26 @@ def model_curves(t: dict, config: ModelsConfig, cards_dir=None) -> xr.Dataset:
         "jcp_mesh_mm": config.jcp_mesh_mm, "jcp_prestress": int(config.jcp_prestress),
         "jcp_fe_viscosity_s": config.jcp_fe_viscosity_s,
         "jcp_transition_kPa": np.asarray(transition, float),
+        "jcp_transition_limit_kPa": band_limit,
+        "jcp_max_plastic_strain": eb_max,
         "jcp_card_source": jcard.source,
         "jcp_warnings": json.dumps(jcp_warnings),
     })
     return ds
+
+
+def _band_check(prof, card, vacuum_kPa, E_MPa, prestress, transition):
+    """``(ebar, limit, warnings)``: the largest midspan plastic strain of the JC-p profiles,
+    the stability limit [kPa] of the transition band there
+    (:func:`jcp.band_stability_limit_kPa`) and the warning when the band is narrower (none
+    without a band or at zero vacuum)."""
+    if float(vacuum_kPa) == 0.0:
+        return 0.0, 0.0, []
+    law = jcp.UniaxialLaw.at(vacuum_kPa, E_MPa, card=card, prestress=bool(prestress),
+                             transition_kPa=transition)
+    eb = np.asarray(prof["plastic_strain"], float)
+    eb_max = float(np.nanmax(eb)) if np.isfinite(eb).any() else 0.0
+    return eb_max, jcp.band_stability_limit_kPa(law, eb_max), jcp.band_warnings(law, eb_max)
 
 
 def _curve_end_warning(d, load, solver: str) -> str:

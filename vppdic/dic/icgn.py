@@ -708,6 +708,20 @@ def _recentre(out_p, s, ddx, ddy, p0):
             p0[o + 2] += b2 * ddx + c2 * ddy
 
 
+#: width of the ZNCC classes of the propagation order (see :func:`_priority`)
+ZNCC_CLASS = 0.005
+
+
+@nb.njit(cache=True, inline="always")
+def _priority(zncc):
+    """Heap key of a point proposed by a subset of correlation ``zncc``: the proposer's
+    ZNCC class (``ZNCC_CLASS`` wide, higher first). Within a class the heap pops the smallest
+    grid index first, so the front advances row by row over neighbouring subsets, which
+    share most of their image rows in the cache (visiting the same points in random order
+    takes 1.9 times as long)."""
+    return -np.floor(zncc / ZNCC_CLASS)
+
+
 @nb.njit(cache=True)
 def _propagate_region(reg, sources, state, nbr, region, ref, cur, h, kind, deg, max_iter, tols,
                       min_zncc, max_move, out_p, out_zncc, out_it, out_status):
@@ -720,7 +734,7 @@ def _propagate_region(reg, sources, state, nbr, region, ref, cur, h, kind, deg, 
             for k in range(4):
                 q = nbr[s, k]
                 if q >= 0 and state[q] == 0 and region[q] == reg:
-                    heapq.heappush(heap, (-out_zncc[s], np.int64(q), np.int64(s)))
+                    heapq.heappush(heap, (_priority(out_zncc[s]), np.int64(q), np.int64(s)))
     p0 = np.empty(out_p.shape[1])
     work = _work(h)
     solved = 0
@@ -739,7 +753,7 @@ def _propagate_region(reg, sources, state, nbr, region, ref, cur, h, kind, deg, 
             for k in range(4):
                 r = nbr[q, k]
                 if r >= 0 and state[r] == 0 and region[r] == reg:
-                    heapq.heappush(heap, (-out_zncc[q], np.int64(r), np.int64(q)))
+                    heapq.heappush(heap, (_priority(out_zncc[q]), np.int64(r), np.int64(q)))
     return solved
 
 

@@ -765,7 +765,8 @@ def propagate(sources, state, nbr, region, nreg, ref, cur, h, kind, deg, max_ite
     ``state``: 0 = to solve, 1 = done (solved or failed), 2 = never attempted (masked).
     ``nbr[s]`` lists the 4 grid neighbours of s (-1 = none). The grid is split into ``nreg``
     regions (``region[s]``, vertical strips, one per thread); each region runs its own
-    sequential heap keyed by the proposer's ZNCC (highest first), all regions in parallel.
+    sequential heap keyed by the proposer's ZNCC class (highest first, :func:`_priority`;
+    within a class in grid order), all regions in parallel.
     Each popped point takes its proposer's warp re-centred on itself as initial guess
     (:func:`_recentre`). Only OK subsets propose, so a failed point (NaN) never seeds a
     neighbour. Returns the number of points solved.

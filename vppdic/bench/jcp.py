@@ -5,9 +5,11 @@ the fibre curves (four vacuum levels, timing of a 200-point curve; error vs fibr
 steps), the prestress variant and VPPB for comparison, the FE mesh study (6/4/3/2 mm, optional
 1.5 mm) with its convergence rate, fibre-vs-FE differences, the elastic FE vs Euler-Bernoulli and
 Timoshenko, and the roller-model sensitivity. Times are also ratios to the default fibre curve
-timed in the same process (shared, noisy machine). ``--sweep``: the FE robustness sweep (72
+timed in the same process (shared, noisy machine). ``--sweep``: the FE robustness sweep (108
 curves to 120 mm, vacua x spans x options); ``--convergence``: steps, relaxation steps,
-requested grids and relaxation time of the FE past a fold (docs/jcp.md).
+requested grids and relaxation time of the FE past a fold and with a well-posed band;
+``--band``: fibre vs FE with transition bands of several widths against their stability limit,
+and the FE with a narrow band against the relaxation time (docs/jcp.md).
 """
 from __future__ import annotations
 
@@ -81,9 +83,14 @@ def convergence_rate(h, P):
 
 
 SWEEP_E_MPa = {1.0: 2.0, 23.0: 2.5, 52.0: 5.0, 75.0: 7.5, 91.0: 68e5 / 6.4e5, 101.0: 11.5}
+#: "band": above its stability limit 2 (R- - R+)/3 in every sweep case (<= 329 kPa);
+#: "narrow band": far below it (the warned, ill-posed case; docs/jcp.md)
+WIDE_BAND_KPA, NARROW_BAND_KPA = (100.0, 250.0), (2.0, 5.0)
 SWEEP_OPTIONS = {"none": {}, "prestress": dict(prestress=True),
-                 "band": dict(transition_kPa=(2.0, 5.0)),
-                 "prestress+band": dict(prestress=True, transition_kPa=(2.0, 5.0))}
+                 "band": dict(transition_kPa=WIDE_BAND_KPA),
+                 "prestress+band": dict(prestress=True, transition_kPa=WIDE_BAND_KPA),
+                 "narrow band": dict(transition_kPa=NARROW_BAND_KPA),
+                 "prestress+narrow band": dict(prestress=True, transition_kPa=NARROW_BAND_KPA)}
 
 
 def sweep_case(vacuum_kPa, span_mm, option, *, viscosity_s=None, mesh_mm=8.0, n_steps=30,
@@ -98,10 +105,13 @@ def sweep_case(vacuum_kPa, span_mm, option, *, viscosity_s=None, mesh_mm=8.0, n_
     kw = {} if viscosity_s is None else {"viscosity_s": viscosity_s}
     r = fe.solve(list(displacements), law, mesh_mm=mesh_mm, n_steps=n_steps, allow_partial=True,
                  **kw, **geom)
+    eb = fibre.midspan_distribution([max(displacements)], law, **geom)["plastic_strain"].max()
     return {"vacuum_kPa": vacuum_kPa, "span_mm": span_mm, "option": option,
             "load_N": r["load_N"], "stopped_at_mm": r["stopped_at_mm"], "steps": r["steps"],
             "cuts": r["cuts"], "iterations": r["iterations"],
-            "unstable_points": r["unstable_points"], "time_s": r["time_s"]}
+            "unstable_points": r["unstable_points"], "time_s": r["time_s"],
+            "band_limit_kPa": jcp.band_stability_limit_kPa(law, eb),
+            "band_warned": bool(jcp.band_warnings(law, eb))}
 
 
 def sweep(vacua=tuple(SWEEP_E_MPa), spans=(400.0, 480.0, 560.0), options=tuple(SWEEP_OPTIONS),
@@ -117,12 +127,17 @@ def sweep(vacua=tuple(SWEEP_E_MPa), spans=(400.0, 480.0, 560.0), options=tuple(S
                 print(f"  {opt:<15} L={span:5.0f} {v:5.0f} kPa: P(30/90/120) "
                       f"{_fmt(c['load_N'])} N, {'reached' if np.isnan(stop) else f'stop {stop:.1f} mm'}"
                       f", steps {c['steps']}, cuts {c['cuts']}, it {c['iterations']}, "
-                      f"unstable {c['unstable_points']}, {c['time_s']:.1f} s", flush=True)
+                      f"unstable {c['unstable_points']}, band limit {c['band_limit_kPa']:.0f} kPa"
+                      f"{' (warned)' if c['band_warned'] else ''}, {c['time_s']:.1f} s",
+                      flush=True)
     return out
 
 
-HARD_CASES = ((91.0, 400.0, "prestress"), (52.0, 480.0, "band"), (91.0, 400.0, "prestress+band"),
-              (91.0, 480.0, "prestress"), (23.0, 480.0, "band"), (1.0, 400.0, "prestress"))
+HARD_CASES = ((91.0, 400.0, "prestress"), (52.0, 480.0, "narrow band"),
+              (91.0, 400.0, "prestress+narrow band"), (91.0, 480.0, "prestress"),
+              (23.0, 480.0, "narrow band"), (1.0, 400.0, "prestress"),
+              (23.0, 480.0, "band"), (52.0, 480.0, "band"), (75.0, 480.0, "band"),
+              (91.0, 480.0, "band"), (52.0, 400.0, "band"), (101.0, 400.0, "prestress+band"))
 
 
 def convergence(cases=HARD_CASES, mesh_mm=8.0, n_steps=30):
@@ -150,17 +165,64 @@ def convergence(cases=HARD_CASES, mesh_mm=8.0, n_steps=30):
               flush=True)
 
 
+def band_study(spans=(400.0, 480.0, 560.0), vacua=(23.0, 52.0, 75.0, 91.0),
+               widths_kPa=(7.0, 35.0, 105.0, 350.0), mesh_mm=6.0, n_steps=15):
+    """Transition bands (PC : PT = 2 : 5) of several widths against their stability limit
+    2 (R- - R+)/3 at the largest plastic strain (fibre beam, 120 mm): inviscid FE (fold? points
+    with an indefinite tangent? to 120 mm) and max |FE / fibre - 1| over 3-90 mm."""
+    d = [3.0, 10.0, 30.0, 60.0, 90.0, 120.0]
+    for span in spans:
+        geom = dict(width_mm=120.0, height_mm=40.0, support_span_mm=span, load_span_mm=span / 2)
+        for v in vacua:
+            for T in widths_kPa:
+                band = (T * 2.0 / 7.0, T * 5.0 / 7.0)
+                law = jcp.UniaxialLaw.at(v, SWEEP_E_MPa[v], card=CARD, transition_kPa=band)
+                eb = fibre.midspan_distribution([120.0], law, **geom)["plastic_strain"].max()
+                limit = jcp.band_stability_limit_kPa(law, eb)
+                P_f = fibre.load_displacement(d, law, **geom)
+                r = fe.solve(d, law, mesh_mm=mesh_mm, n_steps=n_steps, viscosity_s=0.0,
+                             allow_partial=True, **geom)
+                dev = np.abs(r["load_N"][:5] / P_f[:5] - 1)
+                stop = r["stopped_at_mm"]
+                print(f"  L={span:g} {v:g} kPa band {T:g} kPa = {T / limit:.2f} x limit "
+                      f"({limit:.0f} kPa at ebar {eb:.3f}): inviscid FE "
+                      f"{'reaches 120 mm' if np.isnan(stop) else f'folds at {stop:.1f} mm'}, "
+                      f"{r['unstable_points']} points with an indefinite tangent, max "
+                      f"|FE/fibre - 1| at 3-90 mm {100 * np.nanmax(dev):.2f} % (before a fold), "
+                      f"{r['time_s']:.1f} s", flush=True)
+
+
+def narrow_band_viscosity(cases=((52.0, 480.0), (23.0, 480.0)), etas=(3.0, 1.0, 1 / 3, 1 / 9),
+                          mesh_mm=8.0, n_steps=15):
+    """FE with the narrow band past its fold against the relaxation time (steps of at most one
+    relaxation time, so finer as eta falls): does it approach the fibre beam as eta -> 0?"""
+    d = [3.0, 10.0, 30.0, 60.0, 90.0]
+    for v, span in cases:
+        geom = dict(width_mm=120.0, height_mm=40.0, support_span_mm=span, load_span_mm=span / 2)
+        law = jcp.UniaxialLaw.at(v, SWEEP_E_MPa[v], card=CARD, transition_kPa=NARROW_BAND_KPA)
+        P_f = fibre.load_displacement(d, law, **geom)
+        for eta in etas:
+            r = fe.solve(d, law, mesh_mm=mesh_mm, n_steps=n_steps, viscosity_s=eta,
+                         allow_partial=True, **geom)
+            print(f"  narrow band L={span:g} {v:g} kPa eta {eta:.3g} s: FE/fibre - 1 at "
+                  f"{_fmt(d)} mm = {_fmt(100 * (r['load_N'] / P_f - 1))} %, fold "
+                  f"{r['fold_at_mm']:.1f} mm, {r['steps']} steps, {r['time_s']:.0f} s",
+                  flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="vppdic bench jcp", description=__doc__.splitlines()[0])
     ap.add_argument("--sweep", action="store_true",
-                    help="only the FE robustness sweep (72 cases to 120 mm, 8 mm mesh; minutes)")
+                    help="only the FE robustness sweep (108 cases to 120 mm, 8 mm mesh; minutes)")
     ap.add_argument("--convergence", action="store_true",
                     help="only the FE step/grid/relaxation-time study of the hard cases")
+    ap.add_argument("--band", action="store_true",
+                    help="only the transition-band width study and the narrow band vs eta")
     ap.add_argument("--cases", default="", help="indices into HARD_CASES (comma-separated)")
     ap.add_argument("--viscosity", type=float, default=None,
                     help="FE Duvaut-Lions relaxation time [s] of the sweep (default: FE default)")
     ap.add_argument("--options", default=",".join(SWEEP_OPTIONS),
-                    help="comma-separated sweep options (none,prestress,band,prestress+band)")
+                    help="comma-separated sweep options (" + ",".join(SWEEP_OPTIONS) + ")")
     ap.add_argument("--spans", default="400,480,560", help="comma-separated sweep spans [mm]")
     ap.add_argument("--fine", action="store_true", help="also run the 1.5 mm FE mesh (minutes)")
     ap.add_argument("--quick", action="store_true", help="skip the 2 mm mesh and the roller study")
@@ -170,6 +232,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.convergence:
         idx = [int(i) for i in args.cases.split(",")] if args.cases else range(len(HARD_CASES))
         convergence([HARD_CASES[i] for i in idx])
+        return 0
+    if args.band:
+        band_study(spans=tuple(float(x) for x in args.spans.split(",")))
+        narrow_band_viscosity()
         return 0
     if args.sweep:
         sweep(spans=tuple(float(x) for x in args.spans.split(",")),

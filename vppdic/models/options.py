@@ -39,7 +39,9 @@ class ModelOptions(Options):
     jcp_transition_pc_kPa: float = option(0.0, unit="kPa", minimum=0.0,
                                           doc="JC-p branch transition band: mean compressive "
                                               "stress of the full compression radius (0 and "
-                                              "pt = 0: Eq. 32 as printed; docs/jcp.md)")
+                                              "pt = 0: Eq. 32 as printed; pc + pt below the "
+                                              "band's stability limit 2 (R- - R+)/3 is warned; "
+                                              "docs/jcp.md)")
     jcp_transition_pt_kPa: float = option(0.0, unit="kPa", minimum=0.0,
                                           doc="JC-p branch transition band: mean tensile "
                                               "stress of the full tension radius")

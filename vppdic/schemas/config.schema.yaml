@@ -310,7 +310,8 @@ properties:
         minimum: 0.0
         default: 0.0
         description: 'JC-p branch transition band: mean compressive stress of the full compression radius
-          (0 and pt = 0: Eq. 32 as printed; docs/jcp.md) [kPa]'
+          (0 and pt = 0: Eq. 32 as printed; pc + pt below the band''s stability limit 2 (R- - R+)/3 is
+          warned; docs/jcp.md) [kPa]'
       jcp_transition_pt_kPa:
         type: number
         minimum: 0.0

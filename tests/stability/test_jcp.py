@@ -275,12 +275,12 @@ def test_held_point_tangent_is_indefinite_in_plane_stress(strain):
     assert lam[0] < -0.1 * law.E_MPa and fe_material.indefinite(D, law.E_MPa)[0]
 
 
-def test_band_tangent_indefinite_only_below_the_gap_over_three():
-    # inside a band the radius falls by R- - R+ over PC + PT: narrower than about (R- - R+)/3
-    # (33 kPa at 52 kPa, ebar = 0.05) the tangent is indefinite; a wide band is stable
+def test_band_tangent_indefinite_below_the_stability_limit_not_above():
+    # inside a band the radius falls by R- - R+ over PC + PT: far below the stability limit
+    # 2 (R- - R+)/3 (66 kPa at 52 kPa, ebar = 0.05) the tangent is indefinite; above it stable
     eps, eb = np.array([[0.002, -0.001, 0.03]]), np.array([0.05])
     gap = yield_stress(eb, 52, "-")[0] - yield_stress(eb, 52, "+")[0]
-    assert gap / 3 == pytest.approx(0.0331, abs=1e-4)
+    assert 2e3 * gap / 3 == pytest.approx(66.2, abs=0.1)
     for band, unstable in (((2.0, 5.0), True), ((100.0, 250.0), False)):
         law = law_at(52, 5.0, transition_kPa=band)
         st_, _ep, eb2, D, pl, _h = fe_material.return_map(eps, np.zeros((1, 3)), eb, law, 0.3)

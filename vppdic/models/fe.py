@@ -150,21 +150,19 @@ def solve(displacement_mm, law: UniaxialLaw, *, width_mm, height_mm, support_spa
     regularisation: ``fold_at_mm`` (where the inviscid path folded), ``regularised_at_mm``
     (the state it was followed again from), ``viscous_points``.
 
-    Returns ``load_N`` plus diagnostics (``steps``, ``iterations``, ``cuts``,
-    ``worst_residual_N`` of accepted steps, ``loose_steps`` accepted at ``LOOSE_RTOL``,
-    ``branch_mismatch`` = most points whose converged branch disagreed with the frozen one after
-    the last pass of a step, ``held_points`` = most integration points held on the branch
-    boundary I1 = 0 in an accepted step, ``unstable_points`` = most points with an indefinite
-    inviscid material tangent in an accepted step (:func:`fe_material.indefinite`),
-    ``viscous_points`` = points with the viscous update at the end, ``time_s``, ``n_dof``) and,
-    if ``midspan``, the Fig. 22 through-height distribution next to midspan (``midspan``:
-    ``y_mm``, ``stress_MPa``, ``strain``, accumulated ``plastic_strain``, ``load_N``,
-    ``curvature_per_mm``, ``neutral_axis_mm``). A step that cannot
-    be converged even after cuts (with ``viscosity_s = 0``, at a fold of the inviscid path)
-    raises ``RuntimeError``, or with ``allow_partial`` ends the curve there: loads beyond are
-    NaN, ``stopped_at_mm`` says where and ``stop_reason`` what the last converged state shows
-    (points held on I1 = 0 or inside a narrow band with an indefinite tangent, and whether
-    they were regularised). ``stop_reason`` is ``""`` when the curve is complete.
+    Returns ``load_N`` plus diagnostics (``steps``, ``iterations``, ``cuts``, ``worst_residual_N``
+    of accepted steps, ``loose_steps`` accepted at ``LOOSE_RTOL``, ``branch_mismatch`` = most
+    points whose converged branch disagreed with the frozen one after the last pass of a step,
+    ``held_points`` = most integration points held on the branch boundary I1 = 0 in an accepted
+    step, ``unstable_points`` = most points with an indefinite inviscid material tangent in an
+    accepted step (:func:`fe_material.indefinite`), ``viscous_points`` = points with the viscous
+    update at the end, ``time_s``, ``n_dof``) and, if ``midspan``, the Fig. 22 through-height
+    distribution next to midspan (``midspan``, with ``plastic_strain``). A step that cannot be
+    converged even after cuts (with ``viscosity_s = 0``, at a fold of the inviscid path) raises
+    ``RuntimeError``, or with ``allow_partial`` ends the curve there: loads beyond are NaN,
+    ``stopped_at_mm`` says where and ``stop_reason`` what the last converged state shows (points
+    held on I1 = 0 or inside a narrow band with an indefinite tangent, and whether they were
+    regularised; ``""`` when the curve is complete).
     """
     if roller not in ("node", "patch", "hinged"):
         raise ValueError(f"roller must be 'node', 'patch' or 'hinged', got {roller!r}")
@@ -380,8 +378,7 @@ def _midspan(model: _Model, d_req, snaps, load_N):
     order = np.argsort(y, kind="stable")
     yy = y[order].reshape(-1, 2).mean(axis=1)  # pairs of points at the same height
     stress = np.full((d_req.size, yy.size), np.nan)
-    strain = np.full_like(stress, np.nan)
-    ebar = np.full_like(stress, np.nan)
+    strain, ebar = np.full_like(stress, np.nan), np.full_like(stress, np.nan)
     for k, d in enumerate(d_req):
         if d == 0:
             stress[k] = strain[k] = ebar[k] = 0.0
@@ -389,10 +386,8 @@ def _midspan(model: _Model, d_req, snaps, load_N):
         key = min(snaps, key=lambda s: abs(s - d)) if snaps else None
         if key is None or not np.isclose(key, d):
             continue
-        sx, ex, eb = snaps[key]
-        stress[k] = sx[gp][order].reshape(-1, 2).mean(axis=1)
-        strain[k] = ex[gp][order].reshape(-1, 2).mean(axis=1)
-        ebar[k] = eb[gp][order].reshape(-1, 2).mean(axis=1)
+        for out, v in zip((stress, strain, ebar), snaps[key]):  # sxx, exx, ebar
+            out[k] = v[gp][order].reshape(-1, 2).mean(axis=1)
     kappa = np.full(d_req.size, np.nan)
     na = np.full(d_req.size, np.nan)
     for k in range(d_req.size):
@@ -401,5 +396,4 @@ def _midspan(model: _Model, d_req, snaps, load_N):
             kappa[k] = -slope
             na[k] = icpt / kappa[k]
     return {"y_mm": yy, "stress_MPa": stress, "strain": strain, "plastic_strain": ebar,
-            "load_N": load_N,
-            "curvature_per_mm": kappa, "neutral_axis_mm": na}
+            "load_N": load_N, "curvature_per_mm": kappa, "neutral_axis_mm": na}

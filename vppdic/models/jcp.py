@@ -16,8 +16,9 @@ Options (all off by default, so that Eq. 32 is used as printed):
   the tensile capacity of the bottom fibres could add (see ``docs/jcp.md``).
 * ``transition_kPa = (pc, pt)``: linear blend of the two radii over the mean-stress band
   ``-pc <= I1/3 <= pt`` (as LS-DYNA's tension-compression plasticity material). A band
-  narrower than its stability limit ``2 (R- - R+)/3`` at the plastic strain reached is a softening (ill-posed)
-  material: :func:`band_warnings` (the models stage stores it in ``jcp_warnings``).
+  narrower than its stability limit ``2 (R- - R+)/3`` at the plastic strain reached is a
+  softening (ill-posed) material: :func:`band_warnings` (the models stage stores it in
+  ``jcp_warnings``).
 """
 from __future__ import annotations
 

@@ -13,6 +13,11 @@ projection for a campaign (96 tests x 540 frames): on one 2-core machine, and on
 nodes taken to be like the measuring one (one test per node at a time; ``dic.frames_per_chunk``
 spreads one test's DIC over several nodes when nodes outnumber tests).
 
+After the stages the naive matcher of ``vppdic.bench dic_speed`` is timed on a few frames of
+the largest run (``--reference-frames``, one thread, the DIC result's point grid) and the DIC
+stage's time is printed as a multiple of it: a whole-stage wall time moves with the speed of
+the shared machine, that ratio much less.
+
 A stage whose module or function does not exist yet is reported as missing, never faked.
 """
 from __future__ import annotations
@@ -37,6 +42,7 @@ import yaml
 
 from vppdic import resources
 from vppdic.bench.folders import subset_folder
+from vppdic.bench.naive_reference import naive_seconds_per_frame, ratio_line
 
 log = logging.getLogger(__name__)
 
@@ -272,6 +278,27 @@ def run_subset(full: Path, out_root: Path, n_frames: int, config: dict[str, Any]
     return results
 
 
+def machine_reference(results: list[Result], out_root: Path, samples: int) -> dict | None:
+    """Time the naive matcher on frames of the largest frame count whose DIC stage ran and
+    print the DIC stage's time as a multiple of it (:mod:`vppdic.bench.naive_reference`);
+    None when not asked for or no DIC result exists."""
+    dic = [r for r in results if r.stage == "dic" and r.status == "ok"]
+    if samples <= 0 or not dic:
+        return None
+    best = max(dic, key=lambda r: r.frames)
+    try:
+        ref = naive_seconds_per_frame(out_root / "tests" / f"f{best.frames}",
+                                      out_root / "dic" / f"f{best.frames}.nc", best.frames,
+                                      samples)
+    except (OSError, ValueError) as exc:
+        print(f"  reference  not measured: {exc}")
+        return None
+    ref["dic_frames"], ref["dic_seconds"] = best.frames, best.seconds
+    ref["dic_x_naive"] = ref["naive_s_per_frame"] * best.frames / best.seconds
+    print(ratio_line(ref, best.seconds, best.frames), flush=True)
+    return ref
+
+
 def _fmt(res: Result) -> str:
     if res.status != "ok":
         return f"{res.status}: {res.message}"
@@ -329,6 +356,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--test-dir", default=None,
                     help="process this raw-layout test folder (e.g. a lab test) instead of "
                          "rendering the scene")
+    ap.add_argument("--reference-frames", type=int, default=6,
+                    help="frames of the largest run on which the naive matcher is timed after "
+                         "the stages, as the machine-speed baseline of the DIC stage (0: none)")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     if any(n < 1 for n in args.frames):
@@ -357,6 +387,7 @@ def main(argv: list[str] | None = None) -> int:
     results = [res]
     for n in sorted(set(args.frames)):
         results.extend(run_subset(full, out_root, n, config, args.threads))
+    reference = machine_reference(results, out_root, args.reference_frames)
     summary = summarise(results, sorted(set(args.frames)))
     print("per stage (linear fit over the frame counts run):")
     print("\n".join(summary["lines"]))
@@ -371,6 +402,7 @@ def main(argv: list[str] | None = None) -> int:
               + f" (nodes like this one, one test per node at a time, +{JOB_START_S} s per job)")
     (out_root / "fullscale.json").write_text(json.dumps(
         {"machine": machine(), "results": [r.__dict__ for r in results],
+         "naive_reference": reference,
          **{k: v for k, v in summary.items() if k != "lines"}}, indent=2, default=str))
     return 0 if all(r.status in {"ok", "reused"} for r in results) else 1
 

@@ -34,3 +34,23 @@ def test_reference_on_a_folder_without_frames_names_the_folder(tmp_path):
         p.unlink()
     with pytest.raises(ValueError, match="images"):
         naive_seconds_per_frame(test, _dic_grid(tmp_path / "dic.nc", [20], [20]), 3)
+
+
+def test_machine_reference_uses_the_largest_dic_run_and_states_its_ratio(tmp_path, capsys):
+    from types import SimpleNamespace as R
+
+    from vppdic.bench.naive_reference import machine_reference
+    for n in (3, 5):
+        write_example_folder(tmp_path / "tests" / f"f{n}", n_frames=n, shape=(60, 90))
+        (tmp_path / "dic").mkdir(exist_ok=True)
+        _dic_grid(tmp_path / "dic" / f"f{n}.nc", [30, 40], [30])
+    results = [R(stage="dic", status="ok", frames=3, seconds=1.0),
+               R(stage="dic", status="ok", frames=5, seconds=2.0),
+               R(stage="dic", status="failed", frames=9, seconds=0.0),
+               R(stage="strain", status="ok", frames=5, seconds=1.0)]
+    ref = machine_reference(results, tmp_path, samples=2)
+    assert ref["dic_frames"] == 5 and ref["frames_sampled"] == [1, 4] and ref["points"] == 2
+    assert ref["dic_x_naive"] == ref["naive_s_per_frame"] * 5 / 2.0
+    assert "x naive" in capsys.readouterr().out
+    assert machine_reference(results, tmp_path, samples=0) is None
+    assert machine_reference(results[3:], tmp_path, samples=2) is None

@@ -42,7 +42,7 @@ import yaml
 
 from vppdic import resources
 from vppdic.bench.folders import subset_folder
-from vppdic.bench.naive_reference import naive_seconds_per_frame, ratio_line
+from vppdic.bench.naive_reference import machine_reference
 
 log = logging.getLogger(__name__)
 
@@ -276,27 +276,6 @@ def run_subset(full: Path, out_root: Path, n_frames: int, config: dict[str, Any]
         if res.status != "ok":
             values.pop(stage.output)  # later stages that need it report it unmet
     return results
-
-
-def machine_reference(results: list[Result], out_root: Path, samples: int) -> dict | None:
-    """Time the naive matcher on frames of the largest frame count whose DIC stage ran and
-    print the DIC stage's time as a multiple of it (:mod:`vppdic.bench.naive_reference`);
-    None when not asked for or no DIC result exists."""
-    dic = [r for r in results if r.stage == "dic" and r.status == "ok"]
-    if samples <= 0 or not dic:
-        return None
-    best = max(dic, key=lambda r: r.frames)
-    try:
-        ref = naive_seconds_per_frame(out_root / "tests" / f"f{best.frames}",
-                                      out_root / "dic" / f"f{best.frames}.nc", best.frames,
-                                      samples)
-    except (OSError, ValueError) as exc:
-        print(f"  reference  not measured: {exc}")
-        return None
-    ref["dic_frames"], ref["dic_seconds"] = best.frames, best.seconds
-    ref["dic_x_naive"] = ref["naive_s_per_frame"] * best.frames / best.seconds
-    print(ratio_line(ref, best.seconds, best.frames), flush=True)
-    return ref
 
 
 def _fmt(res: Result) -> str:

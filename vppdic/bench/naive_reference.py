@@ -75,3 +75,26 @@ def ratio_line(reference: dict, dic_seconds: float, n_frames: int) -> str:
             f"{naive_total:.0f} s for {n_frames} frames; DIC stage x naive "
             f"{naive_total / dic_seconds:.2f}  load {reference['load_avg_1min_before']:.1f}-"
             f"{reference['load_avg_1min_after']:.1f}")
+
+
+def machine_reference(results: list, out_root: Path, samples: int) -> dict | None:
+    """For :mod:`vppdic.bench.fullscale`: time the naive matcher on ``samples`` frames of the
+    largest frame count whose DIC stage ran (``results``: its stage results, with ``stage``,
+    ``status``, ``frames`` and ``seconds``; folders ``out_root/tests/f<N>`` and
+    ``out_root/dic/f<N>.nc``) and print the DIC stage's time as a multiple of it; None when
+    not asked for or no DIC result exists."""
+    dic = [r for r in results if r.stage == "dic" and r.status == "ok"]
+    if samples <= 0 or not dic:
+        return None
+    best = max(dic, key=lambda r: r.frames)
+    try:
+        ref = naive_seconds_per_frame(out_root / "tests" / f"f{best.frames}",
+                                      out_root / "dic" / f"f{best.frames}.nc", best.frames,
+                                      samples)
+    except (OSError, ValueError) as exc:
+        print(f"  reference  not measured: {exc}")
+        return None
+    ref["dic_frames"], ref["dic_seconds"] = best.frames, best.seconds
+    ref["dic_x_naive"] = ref["naive_s_per_frame"] * best.frames / best.seconds
+    print(ratio_line(ref, best.seconds, best.frames), flush=True)
+    return ref

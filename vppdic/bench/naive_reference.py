@@ -18,19 +18,17 @@ from pathlib import Path
 import cv2
 import numpy as np
 import xarray as xr
-import yaml
 
 from vppdic.bench.dic_speed import H, SEARCH, naive
 from vppdic.io.images import list_frames, read_frame
+from vppdic.io.manifest import load_manifest
 
 
 def _frame_paths(test_dir: Path) -> list[Path]:
     """Image files of a raw-layout test in frame order (the manifest's ``images`` folder and
     pattern, natural order as at ingest)."""
-    manifest = yaml.safe_load((test_dir / "manifest.yaml").read_text()) or {}
-    spec = manifest.get("images") or {}
-    return list_frames(test_dir / str(spec.get("folder", "images")),
-                       str(spec.get("pattern", "*.tif")))
+    spec = load_manifest(test_dir)["images"]
+    return list_frames(test_dir / str(spec["folder"]), str(spec["pattern"]))
 
 
 def _grid(dic_nc: Path, shape: tuple[int, int], half: int) -> tuple[np.ndarray, np.ndarray]:

@@ -19,3 +19,9 @@ def render():
         return T.render(SHAPE, field, seed=3, **kw)
     return _render
 
+
+
+def pytest_collection_modifyitems(config, items):
+    """Run the slow end-to-end tests first: under ``-n 2`` (pytest-xdist) they then overlap
+    with the many short tests instead of forming the tail of the run."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)

@@ -22,6 +22,7 @@ from vppdic.testing.demo import write_demo_campaign
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from slurm_fixture import (REPO, scontrol_job, slurm_cluster, slurm_env,  # noqa: E402,F401
                            slurm_snakemake_args)
+from wfhelpers import copy_kernel_cache  # noqa: E402
 
 pytestmark = pytest.mark.slurm
 
@@ -103,7 +104,8 @@ PROVENANCE_ONLY = {"created_utc", "DIMENSION_LIST", "REFERENCE_LIST"}
 
 
 def _copy_tree(dest: Path) -> None:
-    """Copy the working tree as it is (tracked and untracked, not ignored), without results."""
+    """Copy the working tree as it is (tracked and untracked, not ignored), without results,
+    with the checkout's compiled kernels (``wfhelpers.copy_kernel_cache``)."""
     files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=REPO,
                            capture_output=True, text=True, check=True).stdout.split("\0")
     for rel in filter(None, files):
@@ -112,6 +114,7 @@ def _copy_tree(dest: Path) -> None:
             continue
         (dest / rel).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, dest / rel)
+    copy_kernel_cache(dest)
 
 
 def _demo_config(work: Path) -> list[str]:

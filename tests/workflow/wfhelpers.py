@@ -23,7 +23,31 @@ def copy_repo(dest: Path) -> Path:
         elif src.is_file():
             (dest / rel).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / rel)
+    copy_kernel_cache(dest)
     return dest
+
+
+def copy_kernel_cache(dest: Path) -> int:
+    """Copy the checkout's numba cache (``vppdic/**/__pycache__/*.nbi, *.nbc``) into the copy
+    ``dest``; returns the number of files copied.
+
+    The workflow's scripts import ``vppdic`` from the copy (Snakemake puts the Snakefile's
+    folder on their path, and an editable install's finder is asked only after the path), and
+    numba keys its cache on the source file's folder, so every throw-away copy would compile
+    the kernels again: 100-150 s per copy on a slow day, most of a workflow test's time, and
+    it measures numba, not the workflow. The index of each cache entry holds
+    the source file's modification time and size, which ``shutil.copy2`` keeps, so the copied
+    entries are valid exactly when the copied source is the one they were compiled from (an
+    edited source file recompiles as usual). Compiling from nothing is what the main job on a
+    fresh clone does.
+    """
+    n = 0
+    for src in REPO.glob("vppdic/**/__pycache__/*.nb[ic]"):
+        target = dest / src.relative_to(REPO)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, target)
+        n += 1
+    return n
 
 
 def shrink_scene(path: Path, *, frames: int) -> None:

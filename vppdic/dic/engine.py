@@ -24,7 +24,7 @@ import xarray as xr
 from vppdic.dic import guess as _guess
 from vppdic.dic import checks, icgn, interp, quality
 from vppdic.dic import shape as _shape
-from vppdic.dic.grid import half_sizes, make_grid, masked_points
+from vppdic.dic.grid import half_sizes, make_grid, masked_points, tile_order
 from vppdic.dic.images import PRESMOOTHING, as_float, prepare
 from vppdic.dic.result import (N_PARAMS, PARAM_META, SECOND_ORDER_META, SHAPE_FUNCTIONS,  # noqa: F401
                                SIGMA_META, SIGMA_NAMES, SUBSET_META, DicResult,
@@ -52,6 +52,10 @@ WINDOW_MAX_FRACTION = 0.8
 #: largest disagreement [px] of the two neighbours bracketing a point for their Hermite
 #: midpoint to be its warm start (a smooth field differs by its curvature term, << 1 px)
 HERMITE_AGREEMENT_PX = 1.0
+#: grid columns per band in which a parallel pass of the kernel visits its points
+#: (:func:`vppdic.dic.grid.tile_order`): 32 points at step 8 are ~280 px, whose 29 stencil
+#: rows of the four image-sized arrays (~260 KB) stay in a core's L2 cache
+TILE_POINTS = 32
 
 
 def set_threads(threads: int | None) -> int:
@@ -281,7 +285,8 @@ class Correlator:
         idx = np.ascontiguousarray(idx, dtype=np.int64)
         if idx.size:
             a = self._args(cur)
-            icgn.solve_many(idx, np.ascontiguousarray(p0, dtype=np.float64),
+            o = tile_order(idx, self.grid.shape[1], TILE_POINTS)
+            icgn.solve_many(idx[o], np.ascontiguousarray(np.asarray(p0)[o], dtype=np.float64),
                             4 * numba.get_num_threads(), *a, *out)
 
     def _seed_round(self, todo, cur, out, state, prior):

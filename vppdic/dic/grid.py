@@ -150,3 +150,17 @@ def face_mask(shape: tuple[int, int], *, height_mm: float, pixel_size_mm: float,
     y = np.arange(rows, dtype=np.float64)
     on = np.abs(y - origin_y_px) * pixel_size_mm + 0.5 * pixel_size_mm <= 0.5 * height_mm + 1e-9
     return np.broadcast_to(on[:, None], (rows, cols)).copy()
+
+
+def tile_order(idx: np.ndarray, nx: int, tile: int) -> np.ndarray:
+    """Permutation of the point indices ``idx`` (row-major on a grid of ``nx`` columns) that
+    visits them in vertical bands of ``tile`` grid columns, each band row by row.
+
+    Neighbouring subsets overlap (25 px subsets every 8 px share 17 of 25 columns and rows),
+    and a band keeps the image rows under one row of its subsets in the core's cache until
+    the next row of subsets reads them again; in plain grid order one row of subsets spans
+    the whole region of interest (several MB of node values, gradients and coefficients at
+    camera width), more than the cache holds. The order does not change any result: every
+    subset in a pass of the kernel is solved from its own initial guess."""
+    iy, ix = np.divmod(np.asarray(idx, dtype=np.int64), nx)
+    return np.lexsort((ix, iy, ix // max(int(tile), 1)))

@@ -20,7 +20,6 @@ def render():
     return _render
 
 
-
 def pytest_collection_modifyitems(config, items):
     """Run the slow end-to-end tests first: under ``-n 2`` (pytest-xdist) they then overlap
     with the many short tests instead of forming the tail of the run."""

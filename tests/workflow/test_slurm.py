@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -22,7 +21,7 @@ from vppdic.testing.demo import write_demo_campaign
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from slurm_fixture import (REPO, scontrol_job, slurm_cluster, slurm_env,  # noqa: E402,F401
                            slurm_snakemake_args)
-from wfhelpers import copy_kernel_cache  # noqa: E402
+from wfhelpers import copy_repo  # noqa: E402
 
 pytestmark = pytest.mark.slurm
 
@@ -103,20 +102,6 @@ def test_trivial_workflow_runs_through_slurm_with_profile_resources(slurm_cluste
 PROVENANCE_ONLY = {"created_utc", "DIMENSION_LIST", "REFERENCE_LIST"}
 
 
-def _copy_tree(dest: Path) -> None:
-    """Copy the working tree as it is (tracked and untracked, not ignored), without results,
-    with the checkout's compiled kernels (``wfhelpers.copy_kernel_cache``)."""
-    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=REPO,
-                           capture_output=True, text=True, check=True).stdout.split("\0")
-    for rel in filter(None, files):
-        src = REPO / rel
-        if rel.startswith("results/") or not src.is_file():
-            continue
-        (dest / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(src, dest / rel)
-    copy_kernel_cache(dest)
-
-
 def _demo_config(work: Path) -> list[str]:
     """One short demo test (91 kPa, 7 frames; ``vppdic.testing.demo``): every stage and every
     rule of the workflow, at a fraction of the full demo's time."""
@@ -164,7 +149,7 @@ def _same(a, b) -> bool:
 @pytest.mark.slow
 def test_demo_campaign_through_slurm_equals_local_run(slurm_cluster, tmp_path):
     work = tmp_path / "repo"
-    _copy_tree(work)
+    copy_repo(work, skip=("results/",))  # the local run's results/ must hold only its own files
     smk = [sys.executable, "-m", "snakemake", *_demo_config(work)]
     _run([*smk, "--cores", "2"], work, timeout=900)
     (work / "results").rename(work / "results_local")

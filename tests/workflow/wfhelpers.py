@@ -11,11 +11,15 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 
 
-def copy_repo(dest: Path) -> Path:
-    """Copy the tracked (and untracked, not ignored) files of the checkout into ``dest``."""
-    files = subprocess.run(["git", "-C", str(REPO), "ls-files", "-co", "--exclude-standard"],
-                           capture_output=True, text=True, check=True).stdout.split()
-    for rel in files:
+def copy_repo(dest: Path, skip: tuple[str, ...] = ()) -> Path:
+    """Copy the tracked (and untracked, not ignored) files of the checkout into ``dest``, less
+    those whose path starts with one of ``skip`` (e.g. ``"results/"``), with the checkout's
+    compiled kernels (:func:`copy_kernel_cache`)."""
+    files = subprocess.run(["git", "-C", str(REPO), "ls-files", "-co", "--exclude-standard",
+                            "-z"], capture_output=True, text=True, check=True).stdout.split("\0")
+    for rel in filter(None, files):
+        if rel.startswith(skip):
+            continue
         src = REPO / rel
         if src.is_symlink():  # e.g. profiles -> workflow/profiles
             (dest / rel).parent.mkdir(parents=True, exist_ok=True)

@@ -75,6 +75,46 @@ def test_one_step_rows_bitwise_equal_to_per_pixel():
     assert taken > 1000
 
 
+def test_band_rows_bitwise_equal_to_per_pixel():
+    """Rows whose stencil moves by two or three rows (rotation of ~4-12 %) take the 6 x 5 /
+    7 x 5 band pass: bitwise the values of the per-pixel evaluation, for 3000 random affine
+    rows, and the whole-row entry point agrees with both."""
+    rng = np.random.default_rng(1)
+    c = interp.coefficients(T.render((200, 200), seed=9), interp.BSPLINE3)
+    dx = np.arange(-12, 13, dtype=np.float64)
+    taken = {2: 0, 3: 0}
+    for _ in range(3000):
+        x0, y0 = rng.uniform(20, 170, 2)
+        px = x0 + (1.0 + rng.uniform(-0.03, 0.03)) * dx
+        py = y0 + rng.choice([-1.0, 1.0]) * rng.uniform(0.04, 0.13) * dx
+        row, band, block = np.empty(25), np.empty(25), np.empty(25)
+        interp._row_general(c, px, py, 25, interp.BSPLINE3, row)
+        if interp._band_bspline(c, px, py, 25, band):
+            taken[int(np.floor(py).max() - np.floor(py).min())] += 1
+            assert np.array_equal(band, row)
+        interp.interp_row(c, px, py, 25, interp.BSPLINE3, block)
+        assert np.array_equal(block, row)
+        assert np.array_equal(row, _scalar(c, px, py, interp.BSPLINE3))
+    assert taken[2] > 500 and taken[3] > 500, taken
+
+
+def test_band_pass_refuses_rows_it_cannot_take():
+    """Four rows crossed, two columns crossed, or a band whose padding column would leave
+    the array (last pixel at the right edge of the valid domain): the band pass declines
+    (the row goes pixel by pixel); a row it can take gives the per-pixel values."""
+    c = interp.coefficients(T.render((60, 60), seed=3), interp.BSPLINE3)
+    dx = np.arange(-12, 13, dtype=np.float64)
+    out = np.empty(25)
+    assert not interp._band_bspline(c, 30.2 + dx, 30.4 + 0.17 * dx, 25, out)  # 4 rows
+    assert not interp._band_bspline(c, 30.2 + 1.09 * dx, 30.4 + 0.1 * dx, 25, out)  # 2 columns
+    assert not interp._band_bspline(c, 45.5 + dx, 30.4 + 0.1 * dx, 25, out)  # right edge
+    interp.interp_row(c, 45.5 + dx, 30.4 + 0.1 * dx, 25, interp.BSPLINE3, out)
+    assert np.array_equal(out, _scalar(c, 45.5 + dx, 30.4 + 0.1 * dx, interp.BSPLINE3))
+    px, py = 30.2 + dx, 30.4 + 0.1 * dx
+    assert interp._band_bspline(c, px, py, 25, out)
+    assert np.array_equal(out, _scalar(c, px, py, interp.BSPLINE3))
+
+
 def test_reference_hessian_is_sd_transpose_sd(coef):
     """Hessian from row moments equals sum sd sd^T with sd = (f_x, f_x dx, f_x dy, f_y, ...)."""
     nodes = interp.node_values(coef, interp.BSPLINE3, 12)

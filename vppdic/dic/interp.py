@@ -22,6 +22,8 @@ import numpy as np
 import scipy.ndimage
 
 BSPLINE3, BICUBIC, BILINEAR = 0, 1, 2
+#: most stencil rows a B-spline band row may cross (:func:`_band_bspline`)
+BAND_ROWS = 3.0
 KINDS = {"bspline3": BSPLINE3, "bicubic": BICUBIC, "bilinear": BILINEAR}
 #: node weights (value of the interpolant at an integer position, per axis)
 _NODE_WEIGHTS = {BSPLINE3: (1 / 6, 4 / 6, 1 / 6), BICUBIC: (0.0, 1.0, 0.0),
@@ -280,9 +282,11 @@ def interp_block(c, px, py, nrows, m, kind, g):
 
     The hot loop of IC-GN (one call per warped subset). A subset row under a warp with small
     gradients covers consecutive columns of one image row: it is evaluated with contiguous
-    loads of the four stencil rows (vectorised across the row). A B-spline row that crosses
-    one pixel boundary each way takes the 5 x 5 one-step pass (:func:`_one_step_bspline`);
-    any other row is evaluated pixel by pixel (:func:`_row_general`). Every path evaluates the same expression per pixel (the
+    loads of the four stencil rows (vectorised across the row). A B-spline row whose stencil
+    moves by at most one column and one row along it takes the 5 x 5 one-step pass
+    (:func:`_one_step_bspline`), one whose stencil moves by two or three rows a 6 x 5 or
+    7 x 5 band pass (:func:`_band_bspline`); any other row is evaluated pixel by pixel
+    (:func:`_row_general`). Every path evaluates the same expression per pixel (the
     fractional offset is ``x - floor(x)`` either way), so the value at a position does not
     depend on the path. No ``fastmath``: the same position gives bitwise the same value in
     every context (the reference node values come from here too, so zero motion gives
@@ -312,6 +316,8 @@ def _block_bspline(c, px, py, nrows, m, g):
                                 px[o:o + m], py[o:o + m], g[o:o + m], m, fx0, fy0):
                 continue
         elif _one_step_bspline(c, px[o:o + m], py[o:o + m], m, g[o:o + m]):
+            continue
+        elif _band_bspline(c, px[o:o + m], py[o:o + m], m, g[o:o + m]):
             continue
         _row_general(c, px[o:o + m], py[o:o + m], m, BSPLINE3, g[o:o + m])
 
@@ -370,6 +376,103 @@ def _one_step_bspline(c, pr, qr, m, gr):
         r4 = X0 * c4[k] + X1 * c4[k + 1] + X2 * c4[k + 2] + X3 * c4[k + 3] + X4 * c4[k + 4]
         gr[k] = Y0 * r0 + Y1 * r1 + Y2 * r2 + Y3 * r3 + Y4 * r4
     return bad == 0
+
+
+@nb.njit(cache=True, inline="always")
+def _pad6(w0, w1, w2, w3, e):
+    """:func:`_pad5` among six taps, offset e in 0..2 (exact selections)."""
+    return (w0 if e == 0.0 else 0.0, w1 if e == 0.0 else (w0 if e == 1.0 else 0.0),
+            w2 if e == 0.0 else (w1 if e == 1.0 else w0),
+            w3 if e == 0.0 else (w2 if e == 1.0 else w1),
+            0.0 if e == 0.0 else (w3 if e == 1.0 else w2), w3 if e == 2.0 else 0.0)
+
+
+@nb.njit(cache=True, inline="always")
+def _pad7(w0, w1, w2, w3, e):
+    """:func:`_pad5` among seven taps, offset e in 0..3 (exact selections)."""
+    return (w0 if e == 0.0 else 0.0, w1 if e == 0.0 else (w0 if e == 1.0 else 0.0),
+            w2 if e == 0.0 else (w1 if e == 1.0 else (w0 if e == 2.0 else 0.0)),
+            w3 if e == 0.0 else (w2 if e == 1.0 else (w1 if e == 2.0 else w0)),
+            0.0 if e == 0.0 else (w3 if e == 1.0 else (w2 if e == 2.0 else w1)),
+            0.0 if e <= 1.0 else (w3 if e == 2.0 else w2), w3 if e == 3.0 else 0.0)
+
+
+@nb.njit(cache=True, inline="always")
+def _tap5(r, k, x0, x1, x2, x3, x4):
+    """Five-tap row sum at column k, left to right (leading/trailing zero weights exact)."""
+    return x0 * r[k] + x1 * r[k + 1] + x2 * r[k + 2] + x3 * r[k + 3] + x4 * r[k + 4]
+
+
+@nb.njit(cache=True, inline="always")
+def _band6(c0, c1, c2, c3, c4, c5, pr, qr, m, gr, x0, y0):
+    bad = 0
+    for k in range(m):
+        fx = np.floor(pr[k])
+        fy = np.floor(qr[k])
+        ex = fx - (x0 + k)
+        ey = fy - y0
+        bad |= (ex < 0.0) | (ex > 1.0) | (ey < 0.0) | (ey > 2.0)
+        wx0, wx1, wx2, wx3 = _w_bspline(pr[k] - fx)
+        wy0, wy1, wy2, wy3 = _w_bspline(qr[k] - fy)
+        X0, X1, X2, X3, X4 = _pad5(wx0, wx1, wx2, wx3, ex)
+        Y0, Y1, Y2, Y3, Y4, Y5 = _pad6(wy0, wy1, wy2, wy3, ey)
+        gr[k] = (Y0 * _tap5(c0, k, X0, X1, X2, X3, X4) + Y1 * _tap5(c1, k, X0, X1, X2, X3, X4)
+                 + Y2 * _tap5(c2, k, X0, X1, X2, X3, X4) + Y3 * _tap5(c3, k, X0, X1, X2, X3, X4)
+                 + Y4 * _tap5(c4, k, X0, X1, X2, X3, X4) + Y5 * _tap5(c5, k, X0, X1, X2, X3, X4))
+    return bad == 0
+
+
+@nb.njit(cache=True, inline="always")
+def _band7(c0, c1, c2, c3, c4, c5, c6, pr, qr, m, gr, x0, y0):
+    bad = 0
+    for k in range(m):
+        fx = np.floor(pr[k])
+        fy = np.floor(qr[k])
+        ex = fx - (x0 + k)
+        ey = fy - y0
+        bad |= (ex < 0.0) | (ex > 1.0) | (ey < 0.0) | (ey > 3.0)
+        wx0, wx1, wx2, wx3 = _w_bspline(pr[k] - fx)
+        wy0, wy1, wy2, wy3 = _w_bspline(qr[k] - fy)
+        X0, X1, X2, X3, X4 = _pad5(wx0, wx1, wx2, wx3, ex)
+        Y0, Y1, Y2, Y3, Y4, Y5, Y6 = _pad7(wy0, wy1, wy2, wy3, ey)
+        gr[k] = (Y0 * _tap5(c0, k, X0, X1, X2, X3, X4) + Y1 * _tap5(c1, k, X0, X1, X2, X3, X4)
+                 + Y2 * _tap5(c2, k, X0, X1, X2, X3, X4) + Y3 * _tap5(c3, k, X0, X1, X2, X3, X4)
+                 + Y4 * _tap5(c4, k, X0, X1, X2, X3, X4) + Y5 * _tap5(c5, k, X0, X1, X2, X3, X4)
+                 + Y6 * _tap5(c6, k, X0, X1, X2, X3, X4))
+    return bad == 0
+
+
+@nb.njit(cache=True)
+def _band_bspline(c, pr, qr, m, gr):
+    """A row whose stencil moves by at most one column (beyond its own pixel step) and by
+    two or three rows (at most ``BAND_ROWS``) along it - rotation or shear of ~4-12 %, beyond
+    :func:`_one_step_bspline`: every pixel is evaluated with a (4 + ky) x 5 stencil (ky rows
+    crossed) in which its own 4 x 4 weights sit at its offset and the rest are zero, in one
+    vectorised pass over contiguous stencil rows. The nonzero products are summed in the
+    4 x 4 order and the leading and trailing zero terms are exact, so the values are bitwise
+    those of :func:`_row_general`. False (nothing usable written) if the row needs more,
+    or the band would leave the array."""
+    rows, cols = c.shape
+    e = m - 1
+    ax = np.floor(pr[0])
+    bx = np.floor(pr[e]) - e
+    ay = np.floor(qr[0])
+    by = np.floor(qr[e])
+    x0 = min(ax, bx)
+    y0 = min(ay, by)
+    ky = max(ay, by) - y0
+    if max(ax, bx) - x0 > 1.0 or ky > BAND_ROWS:
+        return False
+    iy = int(y0)
+    ix = int(x0)
+    if ky <= 1.0 or iy < 1 or iy + 2 + int(ky) > rows - 1 or ix < 1 or ix + m + 2 > cols - 1:
+        return False
+    s = slice(ix - 1, ix + m + 3)
+    if ky <= 2.0:
+        return _band6(c[iy - 1, s], c[iy, s], c[iy + 1, s], c[iy + 2, s], c[iy + 3, s],
+                      c[iy + 4, s], pr, qr, m, gr, x0, y0)
+    return _band7(c[iy - 1, s], c[iy, s], c[iy + 1, s], c[iy + 2, s], c[iy + 3, s],
+                  c[iy + 4, s], c[iy + 5, s], pr, qr, m, gr, x0, y0)
 
 
 @nb.njit(cache=True)

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import yaml
 
+from vppdic import kernel_cache
+
 REPO = Path(__file__).resolve().parents[2]
 
 
@@ -43,10 +45,12 @@ def copy_kernel_cache(dest: Path) -> int:
     the source file's modification time and size, which ``shutil.copy2`` keeps, so the copied
     entries are valid exactly when the copied source is the one they were compiled from (an
     edited source file recompiles as usual). Compiling from nothing is what the main job on a
-    fresh clone does.
+    fresh clone does. The stamp of :mod:`vppdic.kernel_cache` goes with them: without it the
+    copy would discard the entries on its first import.
     """
     n = 0
-    for src in REPO.glob("vppdic/**/__pycache__/*.nb[ic]"):
+    stamp = REPO / "vppdic" / "__pycache__" / kernel_cache.STAMP  # vouches for the entries
+    for src in [*REPO.glob("vppdic/**/__pycache__/*.nb[ic]"), *([stamp] if stamp.is_file() else [])]:
         target = dest / src.relative_to(REPO)
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, target)

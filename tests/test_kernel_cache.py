@@ -1,0 +1,121 @@
+"""The numba kernel cache follows the sources its kernels were compiled from."""
+import ast
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from vppdic import kernel_cache
+
+PKG = Path(kernel_cache.__file__).resolve().parent
+
+
+def _module_file(name: str) -> Path | None:
+    path = PKG.joinpath(*name.split(".")[1:])
+    for candidate in (path.with_suffix(".py"), path / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _direct_imports(path: Path) -> set[Path]:
+    """Package modules a module imports at its top level (what its kernels can freeze)."""
+    found = set()
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module \
+                and node.module.split(".")[0] == "vppdic":
+            names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names if a.name.split(".")[0] == "vppdic"]
+        else:
+            continue
+        found |= {f for f in map(_module_file, names) if f is not None}
+    return found
+
+
+def test_kernel_sources_are_every_cached_module_and_its_imports():
+    kernels = {p for p in PKG.rglob("*.py") if "cache=True" in p.read_text()}
+    assert kernels, "no module with cached kernels found"
+    deps = set().union(*(_direct_imports(p) for p in kernels))
+    expected = {str(p.relative_to(PKG)) for p in kernels | deps}
+    assert set(kernel_cache.KERNEL_SOURCES) == expected
+    assert len(kernel_cache.KERNEL_SOURCES) == len(expected)
+
+
+def test_check_removes_cached_kernels_only_when_a_source_changed(tmp_path):
+    (tmp_path / "a.py").write_text("x = 1\n")
+    (tmp_path / "b.py").write_text("y = 2\n")
+    cached = [tmp_path / "__pycache__" / "a.f-1.py311.nbi",
+              tmp_path / "sub" / "__pycache__" / "c.g-3.py311.1.nbc"]
+
+    def populate():
+        for p in cached:
+            p.parent.mkdir(parents=True, exist_ok=True)
+            p.write_bytes(b"machine code")
+
+    sources = ("a.py", "b.py")
+    populate()
+    assert kernel_cache.check(tmp_path, sources) == 2  # no stamp yet: nothing is trusted
+    assert not any(p.exists() for p in cached)
+    populate()
+    assert kernel_cache.check(tmp_path, sources) == 0  # stamp matches: cache kept
+    assert all(p.exists() for p in cached)
+    (tmp_path / "b.py").write_text("y = 3\n")
+    assert kernel_cache.check(tmp_path, sources) == 2  # a dependency changed
+    assert not any(p.exists() for p in cached)
+    populate()
+    assert kernel_cache.check(tmp_path, sources) == 0
+    (tmp_path / "b.py").unlink()
+    assert kernel_cache.check(tmp_path, sources) == 2  # a source went missing
+
+
+@pytest.mark.parametrize("own_cache_dir", [False, True], ids=["in-tree", "NUMBA_CACHE_DIR"])
+def test_edit_of_a_called_module_reaches_a_cached_kernel(tmp_path, monkeypatch, own_cache_dir):
+    """A cached kernel in a.py calls a jitted function and reads a constant of b.py. numba
+    validates a.py's cache against a.py only; with the check at import the edit of b.py
+    gives the new result, with the cache beside the sources or under NUMBA_CACHE_DIR."""
+    pkg = tmp_path / "kcdemo"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text(textwrap.dedent("""
+        from pathlib import Path
+        from vppdic import kernel_cache
+        kernel_cache.check(Path(__file__).parent, ("a.py", "b.py"))
+    """))
+    (pkg / "a.py").write_text(textwrap.dedent("""
+        import numba
+        from kcdemo.b import K, f
+
+        @numba.njit(cache=True)
+        def g(x):
+            return f(x) + K
+    """))
+    (pkg / "b.py").write_text(textwrap.dedent("""
+        import numba
+        K = 1.0
+
+        @numba.njit(cache=True)
+        def f(x):
+            return 2.0 * x
+    """))
+    if own_cache_dir:
+        monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "nbcache"))
+    else:
+        monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), *sys.path])}
+
+    def run() -> float:
+        out = subprocess.run([sys.executable, "-c", "import kcdemo.a as a; print(a.g(1.0))"],
+                             cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
+        return float(out.stdout.strip())
+
+    assert run() == 3.0
+    cached = kernel_cache.cached_files(pkg, ("a.py", "b.py"))
+    assert any(p.name.startswith("a.g-") and p.suffix == ".nbi" for p in cached), cached
+    assert (tmp_path / "nbcache").is_dir() == own_cache_dir
+    assert run() == 3.0  # from the cache
+    (pkg / "b.py").write_text((pkg / "b.py").read_text().replace("K = 1.0", "K = 10.0")
+                              .replace("2.0 * x", "3.0 * x"))
+    assert run() == 13.0

@@ -330,6 +330,22 @@ def _pad5(w0, w1, w2, w3, e):
     return f * w0, f * w1 + e * w0, f * w2 + e * w1, f * w3 + e * w2, e * w3
 
 
+@nb.njit(cache=True, inline="always")
+def _row_extent(pr, qr, m):
+    """Band origin of a row of m positions: the lowest stencil column net of the pixel step
+    (x0) and the lowest stencil row (y0) among its two ends, and how many columns (kx) and
+    rows (ky) the stencil moves along it (exact for affine rows; the pixel passes check every
+    pixel)."""
+    e = m - 1
+    ax = np.floor(pr[0])
+    bx = np.floor(pr[e]) - e
+    ay = np.floor(qr[0])
+    by = np.floor(qr[e])
+    x0 = min(ax, bx)
+    y0 = min(ay, by)
+    return x0, y0, max(ax, bx) - x0, max(ay, by) - y0
+
+
 @nb.njit(cache=True)
 def _one_step_bspline(c, pr, qr, m, gr):
     """A row whose stencil moves by at most one column (beyond its own pixel step) and one
@@ -340,14 +356,8 @@ def _one_step_bspline(c, pr, qr, m, gr):
     so the values are bitwise those of :func:`_row_general`. False (nothing written) if the row
     needs more than one step, or the 5 x 5 stencil would leave the array."""
     rows, cols = c.shape
-    e = m - 1
-    ax = np.floor(pr[0])
-    bx = np.floor(pr[e]) - e
-    ay = np.floor(qr[0])
-    by = np.floor(qr[e])
-    x0 = min(ax, bx)
-    y0 = min(ay, by)
-    if max(ax, bx) - x0 > 1.0 or max(ay, by) - y0 > 1.0:
+    x0, y0, kx, ky = _row_extent(pr, qr, m)
+    if kx > 1.0 or ky > 1.0:
         return False
     iy = int(y0)
     ix = int(x0)
@@ -404,17 +414,24 @@ def _tap5(r, k, x0, x1, x2, x3, x4):
 
 
 @nb.njit(cache=True, inline="always")
+def _band_pixel(pr, qr, k, x0, y0):
+    """Pixel k of a band row: its stencil offsets (ex, ey) from the band origin (x0 + k, y0),
+    its five padded column weights and its four row weights."""
+    fx = np.floor(pr[k])
+    fy = np.floor(qr[k])
+    ex = fx - (x0 + k)
+    wx0, wx1, wx2, wx3 = _w_bspline(pr[k] - fx)
+    wy0, wy1, wy2, wy3 = _w_bspline(qr[k] - fy)
+    X0, X1, X2, X3, X4 = _pad5(wx0, wx1, wx2, wx3, ex)
+    return ex, fy - y0, X0, X1, X2, X3, X4, wy0, wy1, wy2, wy3
+
+
+@nb.njit(cache=True, inline="always")
 def _band6(c0, c1, c2, c3, c4, c5, pr, qr, m, gr, x0, y0):
     bad = 0
     for k in range(m):
-        fx = np.floor(pr[k])
-        fy = np.floor(qr[k])
-        ex = fx - (x0 + k)
-        ey = fy - y0
+        ex, ey, X0, X1, X2, X3, X4, wy0, wy1, wy2, wy3 = _band_pixel(pr, qr, k, x0, y0)
         bad |= (ex < 0.0) | (ex > 1.0) | (ey < 0.0) | (ey > 2.0)
-        wx0, wx1, wx2, wx3 = _w_bspline(pr[k] - fx)
-        wy0, wy1, wy2, wy3 = _w_bspline(qr[k] - fy)
-        X0, X1, X2, X3, X4 = _pad5(wx0, wx1, wx2, wx3, ex)
         Y0, Y1, Y2, Y3, Y4, Y5 = _pad6(wy0, wy1, wy2, wy3, ey)
         gr[k] = (Y0 * _tap5(c0, k, X0, X1, X2, X3, X4) + Y1 * _tap5(c1, k, X0, X1, X2, X3, X4)
                  + Y2 * _tap5(c2, k, X0, X1, X2, X3, X4) + Y3 * _tap5(c3, k, X0, X1, X2, X3, X4)
@@ -426,14 +443,8 @@ def _band6(c0, c1, c2, c3, c4, c5, pr, qr, m, gr, x0, y0):
 def _band7(c0, c1, c2, c3, c4, c5, c6, pr, qr, m, gr, x0, y0):
     bad = 0
     for k in range(m):
-        fx = np.floor(pr[k])
-        fy = np.floor(qr[k])
-        ex = fx - (x0 + k)
-        ey = fy - y0
+        ex, ey, X0, X1, X2, X3, X4, wy0, wy1, wy2, wy3 = _band_pixel(pr, qr, k, x0, y0)
         bad |= (ex < 0.0) | (ex > 1.0) | (ey < 0.0) | (ey > 3.0)
-        wx0, wx1, wx2, wx3 = _w_bspline(pr[k] - fx)
-        wy0, wy1, wy2, wy3 = _w_bspline(qr[k] - fy)
-        X0, X1, X2, X3, X4 = _pad5(wx0, wx1, wx2, wx3, ex)
         Y0, Y1, Y2, Y3, Y4, Y5, Y6 = _pad7(wy0, wy1, wy2, wy3, ey)
         gr[k] = (Y0 * _tap5(c0, k, X0, X1, X2, X3, X4) + Y1 * _tap5(c1, k, X0, X1, X2, X3, X4)
                  + Y2 * _tap5(c2, k, X0, X1, X2, X3, X4) + Y3 * _tap5(c3, k, X0, X1, X2, X3, X4)
@@ -453,15 +464,8 @@ def _band_bspline(c, pr, qr, m, gr):
     those of :func:`_row_general`. False (nothing usable written) if the row needs more,
     or the band would leave the array."""
     rows, cols = c.shape
-    e = m - 1
-    ax = np.floor(pr[0])
-    bx = np.floor(pr[e]) - e
-    ay = np.floor(qr[0])
-    by = np.floor(qr[e])
-    x0 = min(ax, bx)
-    y0 = min(ay, by)
-    ky = max(ay, by) - y0
-    if max(ax, bx) - x0 > 1.0 or ky > BAND_ROWS:
+    x0, y0, kx, ky = _row_extent(pr, qr, m)
+    if kx > 1.0 or ky > BAND_ROWS:
         return False
     iy = int(y0)
     ix = int(x0)

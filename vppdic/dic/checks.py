@@ -14,17 +14,6 @@ import numba as nb
 import numpy as np
 
 
-def _nanmedian_rows(a: np.ndarray) -> np.ndarray:
-    """Median of the finite entries of each row of a small (n, k) array (NaN if none); the
-    sort-based equivalent of ``np.nanmedian(a, axis=1)`` without its per-call overhead."""
-    s = np.sort(a, axis=1)  # NaN last
-    cnt = np.count_nonzero(np.isfinite(a), axis=1)
-    rows = np.arange(a.shape[0])
-    lo = s[rows, np.maximum((cnt - 1) // 2, 0)]
-    hi = s[rows, np.maximum(cnt // 2, 0)]
-    return np.where(cnt > 0, 0.5 * (lo + hi), np.nan)
-
-
 @nb.njit(cache=True, inline="always")
 def _median_small(v, n):
     """Median of the first n (<= 4) entries of v, sorted in place (n >= 1)."""
@@ -109,20 +98,43 @@ def inconsistent(params: np.ndarray, ok: np.ndarray, sigma: np.ndarray, nbr: np.
     return np.flatnonzero(bad)
 
 
+@nb.njit(cache=True, parallel=True)
+def _far_flags(params, ok, nbr, limit, iv, alone, bad):
+    n = ok.size
+    for s in nb.prange(n):
+        alone[s] = False
+        bad[s] = False
+        if not ok[s]:
+            continue
+        vals = np.empty(4)
+        m = 0
+        for k in range(4):
+            q = nbr[s, k]
+            if q >= 0 and ok[q]:
+                m += 1
+        if m == 0:
+            alone[s] = True
+            continue
+        for c in range(2):
+            comp = 0 if c == 0 else iv
+            f = 0
+            for k in range(4):
+                q = nbr[s, k]
+                if q >= 0 and ok[q] and np.isfinite(params[q, comp]):
+                    vals[f] = params[q, comp]
+                    f += 1
+            if f > 0 and abs(params[s, comp] - _median_small(vals, f)) > limit:
+                bad[s] = True
+
+
 def far_from_neighbours(params: np.ndarray, ok: np.ndarray, nbr: np.ndarray, limit: float,
                         iv: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(alone, bad)``: OK points with no OK 4-neighbour, and OK points whose u or v (columns
-    0 and ``iv``) is farther than ``limit`` [px] from the median of their OK neighbours'."""
-    has = nbr >= 0
-    j = np.where(has, nbr, 0)
-    nbok = has & ok[j]
-    cnt = nbok.sum(axis=1)
-    alone = np.flatnonzero(ok & (cnt == 0))
-    cand = np.flatnonzero(ok & (cnt >= 1))
-    if cand.size == 0:
-        return alone, cand
-    bad = np.zeros(cand.size, bool)
-    for comp in (0, iv):
-        vals = np.where(nbok[cand], params[j[cand], comp], np.nan)
-        bad |= np.abs(params[cand, comp] - _nanmedian_rows(vals)) > limit
-    return alone, cand[bad]
+    """``(alone, bad)``: flat indices of the OK points with no OK 4-neighbour, and of the OK
+    points whose u or v (columns 0 and ``iv``) is farther than ``limit`` [px] from the median
+    of their OK neighbours' finite values (compiled, all points in parallel)."""
+    alone = np.zeros(ok.size, np.bool_)
+    bad = np.zeros(ok.size, np.bool_)
+    _far_flags(np.ascontiguousarray(params, dtype=np.float64),
+               np.ascontiguousarray(ok, dtype=np.bool_),
+               np.ascontiguousarray(nbr, dtype=np.int64), float(limit), int(iv), alone, bad)
+    return np.flatnonzero(alone), np.flatnonzero(bad)

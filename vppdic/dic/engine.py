@@ -23,7 +23,7 @@ import xarray as xr
 
 from vppdic.dic import guess as _guess
 from vppdic.dic import checks, icgn, interp, quality
-from vppdic.dic import shape as _shape
+from vppdic.dic import warmstart as _warmstart
 from vppdic.dic.grid import half_sizes, make_grid, masked_points, tile_order
 from vppdic.dic.images import PRESMOOTHING, as_float, prepare
 from vppdic.dic.result import (N_PARAMS, PARAM_META, SECOND_ORDER_META, SHAPE_FUNCTIONS,  # noqa: F401
@@ -423,7 +423,7 @@ class Correlator:
         finer passes converge in about 2 iterations. Returns the points attempted."""
         ny, nx = self.grid.shape
         iy, ix = np.divmod(np.arange(self.grid.size), nx)
-        done = np.zeros(self.grid.size, bool)
+        done = np.zeros(self.grid.size, np.bool_)
         attempted = []
         for stride in (4, 2, 1):
             level = np.flatnonzero(have & ~done & (iy % stride == 0) & (ix % stride == 0))
@@ -431,82 +431,20 @@ class Correlator:
                 continue
             p0 = prior[level].copy()
             if stride < 4:
-                self._from_neighbours(level, done, stride, iy, ix, out, p0)
+                self._from_neighbours(level, done, stride, out, p0)
             self._solve(level, p0, cur, out)
             done[level] = True
             attempted.append(level)
         return np.concatenate(attempted) if attempted else np.zeros(0, np.int64)
 
-    def _from_neighbours(self, pts, solved, stride, iy, ix, out, p0):
-        """Overwrite ``p0`` of the points ``pts`` with the re-centred warp of their best OK
-        neighbour among the ``solved`` points at offsets of -stride, 0, +stride."""
+    def _from_neighbours(self, pts, solved, stride, out, p0):
+        """Overwrite ``p0`` of the points ``pts`` with the prediction from their ``solved``
+        neighbours ``stride`` lattice steps away: a Hermite midpoint of an agreeing pair, else
+        the re-centred warp of the best neighbour (:mod:`vppdic.dic.warmstart`)."""
         ny, nx = self.grid.shape
-        p, zn, st = out[0], out[1], out[3]
-        best = np.full(pts.size, -1, np.int64)
-        score = np.full(pts.size, -np.inf)
-        ry, rx = iy[pts], ix[pts]
-        for dy in (-stride, 0, stride):
-            for dx in (-stride, 0, stride):
-                qy, qx = ry + dy, rx + dx
-                inb = (qy >= 0) & (qy < ny) & (qx >= 0) & (qx < nx)
-                q = np.where(inb, qy * nx + qx, 0)
-                good = inb & solved[q] & (st[q] == icgn.OK)
-                take = good & (zn[q] > score)
-                best[take] = q[take]
-                score[take] = zn[q[take]]
-        ok = best >= 0
-        self._hermite(pts, solved, stride, iy, ix, out, p0, ok)
-        if ok.any():  # the affine part re-centred (second-order terms carried as they are)
-            src = best[ok]
-            q = from_kernel_layout(p[src]).copy()
-            q[:, :6] = _shape.shifted(q[:, :6], (self.xs[pts[ok]] - self.xs[src]).astype(float),
-                                      (self.ys[pts[ok]] - self.ys[src]).astype(float))
-            p0[ok] = to_kernel_layout(q, self.width)
-
-    def _hermite(self, pts, solved, stride, iy, ix, out, p0, ok):
-        """Where two opposite solved neighbours ``a = q - d`` and ``b = q + d`` (d one lattice
-        step of ``stride`` horizontally, vertically or diagonally) bracket a point q, its
-        initial warp is their cubic Hermite midpoint: value (u_a + u_b)/2 + (grad u_a -
-        grad u_b).d/4 and gradient (grad u_a + grad u_b)/2, exact for any quadratic
-        displacement field (bending). A pair whose two linear predictions of the point differ
-        by more than ``HERMITE_AGREEMENT_PX`` is not used (one of them may sit on a wrong
-        peak; the best single neighbour decides then). Points so predicted are cleared from
-        ``ok``."""
-        if self.width < 6:
-            return
-        ny, nx = self.grid.shape
-        p, zn, st = out[0], out[1], out[3]
-        nbo = self.width // 2
-        score = np.full(pts.size, -np.inf)
-        ry, rx = iy[pts], ix[pts]
-        for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
-            ay, ax, by, bx = ry - dy * stride, rx - dx * stride, ry + dy * stride, rx + dx * stride
-            inb = (ay >= 0) & (ay < ny) & (ax >= 0) & (ax < nx) & (by >= 0) & (by < ny) \
-                & (bx >= 0) & (bx < nx)
-            a = np.where(inb, ay * nx + ax, 0)
-            b = np.where(inb, by * nx + bx, 0)
-            good = inb & solved[a] & solved[b] & (st[a] == icgn.OK) & (st[b] == icgn.OK)
-            ddx = float(dx * stride * self.step)
-            ddy = float(dy * stride * self.step)
-            for c in range(2):  # the pair must agree: one of them on a wrong peak is not used
-                o = c * nbo
-                from_a = p[a, o] + p[a, o + 1] * ddx + p[a, o + 2] * ddy
-                from_b = p[b, o] - p[b, o + 1] * ddx - p[b, o + 2] * ddy
-                with np.errstate(invalid="ignore"):
-                    good &= np.abs(from_a - from_b) <= HERMITE_AGREEMENT_PX
-            sc = np.where(good, np.minimum(zn[a], zn[b]), -np.inf)
-            take = good & (sc > score)
-            if not take.any():
-                continue
-            score[take] = sc[take]
-            pa, pb = p[a[take]], p[b[take]]
-            q = 0.5 * (pa + pb)
-            for c in range(2):
-                o = c * nbo
-                q[:, o] += 0.25 * ((pa[:, o + 1] - pb[:, o + 1]) * ddx
-                                   + (pa[:, o + 2] - pb[:, o + 2]) * ddy)
-            p0[take] = q
-            ok[take] = False
+        _warmstart.neighbour_guesses(np.ascontiguousarray(pts, dtype=np.int64), solved,
+                                     int(stride), nx, ny, self.xs, self.ys, self.step, out[0],
+                                     out[1], out[3], HERMITE_AGREEMENT_PX, p0)
 
     def _check_neighbours(self, out):
         """A solution farther than max(subset/2, 3) px from the median of its OK 4-neighbours

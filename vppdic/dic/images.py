@@ -25,7 +25,7 @@ def as_float(image: np.ndarray, name: str = "image") -> tuple[np.ndarray, float]
         raise ValueError(f"{name}: expected a 2-D grey image [row, col], got shape {a.shape}; "
                          "convert colour images to grey first")
     if a.dtype.kind in "ui":
-        return a.astype(np.float64) / float(np.iinfo(a.dtype).max), 1.0
+        return np.divide(a, float(np.iinfo(a.dtype).max), dtype=np.float64), 1.0
     if a.dtype.kind == "f":
         a = a.astype(np.float64)
         if not np.all(np.isfinite(a)):
@@ -84,11 +84,11 @@ def prepare(image: np.ndarray, *, kind: int, presmoothing: str, reference: bool,
         image = np.asarray(image)[y0:y1, x0:x1]
         origin = (y0, x0)
     a, rng = as_float(image, name)
-    sm = presmooth(a, presmoothing)
-    coef = interp.coefficients(sm, kind)
+    sm = presmooth(a, presmoothing)  # a new array, or ``a`` itself: owned here either way
+    smooth32 = sm.astype(np.float32) if window is None else None
+    coef = interp.coefficients(sm, kind, overwrite=True)
     out = Prepared(coef=coef.ravel(), shape=coef.shape, range=rng, origin=origin,
-                   full_shape=tuple(full_shape),
-                   smooth32=sm.astype(np.float32) if window is None else None)
+                   full_shape=tuple(full_shape), smooth32=smooth32)
     if reference:
         out.nodes = interp.node_values(coef, kind, h)
         out.gx, out.gy = interp.node_gradients(coef, kind)

@@ -105,16 +105,19 @@ def _prefilter_cols(a):
                 a[i, j] = z * (a[i + 1, j] - a[i, j])
 
 
-def coefficients(image: np.ndarray, kind: int) -> np.ndarray:
+def coefficients(image: np.ndarray, kind: int, overwrite: bool = False) -> np.ndarray:
     """Array the kernel interpolates: B-spline coefficients, or the image itself (float64).
 
-    The B-spline prefilter runs in parallel (numba) along rows, then along columns; it equals ``scipy.ndimage.spline_filter(order=3, mode="mirror")`` to rounding.
+    The B-spline prefilter runs in parallel (numba) along rows, then along columns; it equals
+    ``scipy.ndimage.spline_filter(order=3, mode="mirror")`` to rounding. ``overwrite=True``
+    lets it filter a contiguous float64 ``image`` in place (the caller's own scratch copy).
     """
+    given = image
     image = np.ascontiguousarray(image, dtype=np.float64)
     if kind == BSPLINE3:
         if min(image.shape) < 3:
             return np.ascontiguousarray(scipy.ndimage.spline_filter(image, order=3, mode="mirror"))
-        a = image.copy()
+        a = image if (overwrite or image is not given) else image.copy()
         _prefilter_rows(a)
         _prefilter_cols(a)
         return a

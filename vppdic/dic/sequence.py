@@ -172,11 +172,23 @@ class SequenceRun:
                 r_index = k
                 hist = []
 
-    def datasets(self, frame_times_s: Sequence[float] | None = None):
-        """Iterate one-frame Datasets (dims frame, y, x), as :func:`correlate_sequence`
-        would hold them."""
+    def datasets(self, frame_times_s: Sequence[float] | None = None, block: int = 8):
+        """Iterate Datasets (dims frame, y, x) of ``block`` consecutive frames each (the last
+        one shorter), as :func:`correlate_sequence` would hold them. Blocks of a few frames
+        keep memory flat in frames (8 frames of a 2448 x 2048 camera test are about 17 MB)
+        while the per-call cost of building a Dataset and of writing each variable to the
+        file is paid once per block, not once per frame."""
+        if block < 1:
+            raise ValueError(f"block={block!r}: give at least one frame per block")
+        results: dict = {}
         for k, out in self:
-            yield _stack(self.base, {k: out}, [k], frame_times_s, self.every,
+            results[k] = out
+            if len(results) == block:
+                yield _stack(self.base, results, list(results), frame_times_s, self.every,
+                             self.restart_every)
+                results = {}
+        if results:
+            yield _stack(self.base, results, list(results), frame_times_s, self.every,
                          self.restart_every)
 
 

@@ -114,3 +114,21 @@ def test_stage_chunks_merge_to_the_single_job_result(frames, tmp_path):
         assert merged[name].attrs.get("units") == whole[name].attrs.get("units"), name
     with pytest.raises(ValueError, match="do not tile"):
         merge_dic_chunks(chunks[1:], tmp_path / "bad.nc")
+
+
+@pytest.mark.parametrize("every", [0, 2])
+def test_blocks_of_frames_hold_the_in_memory_result(frames, every):
+    """The DIC stage writes blocks of frames: together they are the in-memory result."""
+    from vppdic.dic.sequence import SequenceRun
+
+    run = SequenceRun(frames, step=12, reference_update_every=every, progress=False)
+    parts = list(run.datasets(block=4))
+    assert [p.sizes["frame"] for p in parts] == [4, 2]
+    got = xr.concat(parts, dim="frame")
+    mem = correlate_sequence(frames, step=12, reference_update_every=every, progress=False)
+    assert got.frame.values.tolist() == list(range(6))
+    for name in ("u", "v", "ux", "uy", "vx", "vy", "zncc", "status", "iterations",
+                 "sigma_u_px", "sigma_v_px"):
+        assert np.array_equal(got[name].values, mem[name].values, equal_nan=True), name
+    with pytest.raises(ValueError, match="block"):
+        next(run.datasets(block=0))

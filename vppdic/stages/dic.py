@@ -35,8 +35,8 @@ def run_dic(ingest_nc: str | Path, out_nc: str | Path, *, config: DicConfig,
     """Correlate one test. ``frames=(start, stop)`` writes only those frames (workflow chunks);
     warm starts restart every ``config.restart_every_frames`` frames in chunked and unchunked
     runs alike, and chunks (``config.frames_per_chunk``, a multiple of it) start at restarts,
-    so chunks reproduce the unchunked result exactly. Frames are written as they are
-    correlated (memory flat in frames)."""
+    so chunks reproduce the unchunked result exactly. Frames are written in blocks of
+    8 as they are correlated (memory flat in frames)."""
     import xarray as xr
 
     from vppdic.dic.sequence import SequenceRun

@@ -175,7 +175,7 @@ class SequenceRun:
     def datasets(self, frame_times_s: Sequence[float] | None = None, block: int = 8):
         """Iterate Datasets (dims frame, y, x) of ``block`` consecutive frames each (the last
         one shorter), as :func:`correlate_sequence` would hold them. Blocks of a few frames
-        keep memory flat in frames (8 frames of a 2448 x 2048 camera test are about 17 MB)
+        keep memory flat in frames (8 frames of 22,892 points are 14 MB of results)
         while the per-call cost of building a Dataset and of writing each variable to the
         file is paid once per block, not once per frame."""
         if block < 1:

@@ -11,7 +11,7 @@ Why longer than 400 lines: :class:`Correlator` is one frame's pipeline over shar
 per-reference state (prepared subsets, half sizes, tolerances, predicted errors): seeds, warm
 starts, propagation and the post-solve checks call each other through that state; the pure
 parts already live in :mod:`~vppdic.dic.checks`, :mod:`~vppdic.dic.guess`,
-:mod:`~vppdic.dic.quality` and :mod:`~vppdic.dic.result`.
+:mod:`~vppdic.dic.quality`, :mod:`~vppdic.dic.result` and :mod:`~vppdic.dic.warmstart`.
 """
 from __future__ import annotations
 

@@ -77,8 +77,9 @@ def _stamp_is(stamp: Path, digest: str) -> bool:
 
 def check(root: Path = PACKAGE, sources=KERNEL_SOURCES) -> int:
     """Remove the cached kernels of ``root`` (:func:`cached_files`) if ``sources`` changed
-    since the stamp in ``root/__pycache__`` was written, then write the stamp. Returns the number of cache files removed: 0 when the stamp matches, or when the
-    folder cannot be written (a read-only install, where numba keeps its cache elsewhere)."""
+    since the stamp in ``root/__pycache__`` was written, then write the stamp. Returns the
+    number of cache files removed: 0 when the stamp matches, or when the folder cannot be
+    written (a read-only install, where numba keeps its cache elsewhere)."""
     root = Path(root)
     cache = root / "__pycache__"
     stamp = cache / STAMP

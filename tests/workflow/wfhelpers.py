@@ -49,8 +49,11 @@ def copy_kernel_cache(dest: Path) -> int:
     copy would discard the entries on its first import.
     """
     n = 0
+    files = list(REPO.glob("vppdic/**/__pycache__/*.nb[ic]"))
     stamp = REPO / "vppdic" / "__pycache__" / kernel_cache.STAMP  # vouches for the entries
-    for src in [*REPO.glob("vppdic/**/__pycache__/*.nb[ic]"), *([stamp] if stamp.is_file() else [])]:
+    if stamp.is_file():
+        files.append(stamp)
+    for src in files:
         target = dest / src.relative_to(REPO)
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, target)

@@ -423,7 +423,7 @@ class Correlator:
         finer passes converge in about 2 iterations. Returns the points attempted."""
         ny, nx = self.grid.shape
         iy, ix = np.divmod(np.arange(self.grid.size), nx)
-        done = np.zeros(self.grid.size, np.bool_)
+        done = np.zeros(self.grid.size, bool)
         attempted = []
         for stride in (4, 2, 1):
             level = np.flatnonzero(have & ~done & (iy % stride == 0) & (ix % stride == 0))

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from vppdic.models import fe_return
 from vppdic.models.jcp_law import band_stability_limit_kPa
 
 _P = np.array([[2.0, -1.0, 0.0], [-1.0, 2.0, 0.0], [0.0, 0.0, 6.0]]) / 3.0
@@ -106,24 +107,15 @@ def return_map(strain, eps_p, ebar, law, nu: float, *, weight=None, tol: float =
         dq = 1.5 * -(w1[k] * c1 * f1**3 + w2[k] * c2 * f2**3) / q
         return q, dq
 
-    def i1_of(dg, k):
-        return _R2 * a1[k] / (1.0 + c1 * dg) + off
-
     r_min = np.minimum(At + Bt * ebn**nt, Ac + Bc * ebn**nc)
     hi = (q_tr[i] / r_min - 1.0) / min(c1, c2)  # q(hi) <= R_min(ebar_n) <= R: bracket end
     dg = np.zeros(i.size)
     hold = np.zeros(i.size, bool)
-    if weight is not None and not sharp:
-        wi = weight[i]
-
-        def phi(d, k):
-            q = q_of(d, k)[0]
-            e = ebn[k] + (2.0 / 3.0) * d * q
-            return q - (wi[k] * (At + Bt * e**nt) + (1.0 - wi[k]) * (Ac + Bc * e**nc))
-        dg = _band_solve(phi, hi, tol, 4 * max_iter)
-    elif not sharp:
-        dg = _band_solve(lambda d, k: q_of(d, k)[0] - law.radius(
-            ebn[k] + (2.0 / 3.0) * d * q_of(d, k)[0], i1_of(d, k)), hi, tol, 4 * max_iter)
+    if not sharp:  # the band: by the frozen weight, or by the weight of I1(dg)
+        frozen = weight is not None
+        wi = weight[i] if frozen else np.zeros(i.size)
+        dg = fe_return.band_roots(w1, w2, c1, c2, ebn, a1, float(off), hi, wi, frozen,
+                                  law.constants, tol, 4 * max_iter)
     else:
         i1 = i1_tr[i]
         tens = i1 > 0.0 if weight is None else weight[i] > 0.5
@@ -143,7 +135,8 @@ def return_map(strain, eps_p, ebar, law, nu: float, *, weight=None, tol: float =
         G1_end = _G(end1, k, q_of, ebn, *first)
         in_first = (dg0 >= hi) | (G1_end >= 0.0)
         k1 = np.flatnonzero(in_first)
-        dg[k1] = _branch_solve(k1, np.zeros(k1.size), end1[k1], q_of, ebn, first, tol, max_iter)
+        dg[k1] = _branch_solve(k1, np.zeros(k1.size), end1[k1], (w1, w2, c1, c2), ebn, first,
+                               tol, max_iter)
         rest = np.flatnonzero(~in_first)
         if rest.size:
             d0 = dg0[rest]
@@ -155,7 +148,8 @@ def return_map(strain, eps_p, ebar, law, nu: float, *, weight=None, tol: float =
             hold[rest[on_boundary]] = True
             dg[rest[on_boundary]] = d0[on_boundary]
             k2 = rest[~on_boundary]
-            dg[k2] = _branch_solve(k2, dg0[k2], hi[k2], q_of, ebn, second, tol, max_iter)
+            dg[k2] = _branch_solve(k2, dg0[k2], hi[k2], (w1, w2, c1, c2), ebn, second, tol,
+                                   max_iter)
     f1, f2 = 1.0 / (1.0 + c1 * dg), 1.0 / (1.0 + c2 * dg)
     b1, b2, b3 = a1 * f1, a2 * f2, a3 * f2
     b1 = np.where(hold, -off / _R2, b1)  # exactly on I1 = 0
@@ -290,64 +284,10 @@ def _G(dg, k, q_of, ebn, A, B, n):
     return ebn[k] + (2.0 / 3.0) * dg * q - r ** (1.0 / n[k])
 
 
-def _branch_solve(k, lo, hi, q_of, ebn, consts, tol, max_iter):
-    """Root of the inverse form G on [lo, hi] (G(lo) < 0 <= G(hi)) for points ``k``."""
+def _branch_solve(k, lo, hi, path, ebn, consts, tol, max_iter):
+    """Root of the inverse form G on [lo, hi] (G(lo) < 0 <= G(hi)) for points ``k``
+    (:func:`vppdic.models.fe_return.branch_roots`; ``path = (w1, w2, c1, c2)``)."""
+    w1, w2, c1, c2 = path
     A, B, n = consts
-    dg = lo.copy()
-    lo = lo.copy()
-    hi = hi.copy()
-    active = np.arange(k.size)
-    for _ in range(max_iter):
-        if active.size == 0:
-            break
-        kk = k[active]
-        d = dg[active]
-        q, dq = q_of(d, kk)
-        inv_n = 1.0 / n[kk]
-        r = np.maximum(q - A[kk], 0.0) / B[kk]
-        G = ebn[kk] + (2.0 / 3.0) * d * q - r ** inv_n
-        dG = (2.0 / 3.0) * (q + d * dq) - inv_n * r ** (inv_n - 1.0) * dq / B[kk]
-        neg = G < 0
-        lo[active] = np.where(neg, d, lo[active])
-        hi[active] = np.where(neg, hi[active], d)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            new = d - G / dG
-        bad = ~((new >= lo[active]) & (new <= hi[active]))
-        new = np.where(bad, 0.5 * (lo[active] + hi[active]), new)
-        conv = (G == 0.0) | (np.abs(new - d) <= tol * (new + 1e-300)) | (
-            hi[active] - lo[active] <= tol * hi[active])
-        new = np.where(G == 0.0, d, new)
-        dg[active] = new
-        active = active[~conv]
-    return dg
-
-
-def _band_solve(phi, hi, tol, max_iter):
-    """Root of ``phi(dg, k)`` (phi(0) > 0 >= phi(hi)) by Illinois regula falsi, vectorised."""
-    m = hi.size
-    k = np.arange(m)
-    a, b = np.zeros(m), hi.copy()
-    fa, fb = phi(a, k), phi(b, k)
-    side = np.zeros(m, int)
-    done = fb >= 0.0
-    out = np.where(done, b, 0.0)
-    active = np.flatnonzero(~done)
-    for it in range(max_iter):
-        if active.size == 0:
-            break
-        A_, B_, FA, FB = a[active], b[active], fa[active], fb[active]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            c = B_ - FB * (B_ - A_) / (FB - FA)
-        c = np.where((c > A_) & (c < B_) & (it % 8 != 7), c, 0.5 * (A_ + B_))
-        fc = phi(c, active)
-        pos = fc > 0.0
-        a[active] = np.where(pos, c, A_)
-        fa[active] = np.where(pos, fc, np.where(side[active] == -1, 0.5 * FA, FA))
-        b[active] = np.where(pos, B_, c)
-        fb[active] = np.where(pos, np.where(side[active] == 1, 0.5 * FB, FB), fc)
-        side[active] = np.where(pos, 1, -1)
-        conv = (b[active] - a[active] <= tol * b[active]) | (np.abs(fc) <= 1e-15)
-        out[active] = np.where(conv, c, b[active])
-        active = active[~conv]
-    out[active] = b[active]
-    return out
+    return fe_return.branch_roots(w1[k], w2[k], c1, c2, ebn[k], A[k], B[k], n[k], lo, hi, tol,
+                                  max_iter)

@@ -53,6 +53,7 @@ from scipy.interpolate import PchipInterpolator
 from vppdic.mechanics.fourpoint import shear_span_mm
 from vppdic.models.fe_material import (elastic_matrix, indefinite, instability_report,
                                        viscous_return_map)
+from vppdic.models.fe_assembly import FixedPattern
 from vppdic.models.fe_mesh import Mesh, b_matrices, constraints  # noqa: F401  (Mesh re-exported)
 from vppdic.models.jcp_law import UniaxialLaw
 
@@ -76,8 +77,8 @@ class _Model:
         ne = mesh.elems.shape[0]
         dofs = np.stack([2 * mesh.elems, 2 * mesh.elems + 1], axis=2).reshape(ne, 8)
         self.dofs = dofs
-        self.rows = np.repeat(dofs, 8, axis=1).ravel()
-        self.cols = np.tile(dofs, (1, 8)).ravel()
+        self.pattern = FixedPattern(np.repeat(dofs, 8, axis=1).ravel(),
+                                    np.tile(dofs, (1, 8)).ravel(), mesh.ndof, T)
         self.m = ne * 4
         self.elastic_only = elastic_only
         self.TT = T.T.tocsr()
@@ -106,7 +107,7 @@ class _Model:
         f = np.bincount(self.dofs.ravel(), fe.ravel(), minlength=self.mesh.ndof)
         D4 = np.asarray(D).reshape(ne, 4, 3, 3)
         ke = np.matmul(self.BtW, np.matmul(D4, self.B)).sum(axis=1)
-        K = sp.csr_matrix((ke.ravel(), (self.rows, self.cols)), shape=(self.mesh.ndof,) * 2)
+        K = self.pattern.global_matrix(ke)
         return f, K, new, eps, held, D, inv
 
 
@@ -334,7 +335,7 @@ def _newton(model: _Model, U0, state0, K0, d0, d1, rtol, max_iter, weight=None, 
     if guess is not None:  # re-solve with updated weights from the previous pass
         U = guess
     else:  # tangent predictor from the last converged state
-        Kzz = (TT @ K0 @ T).tocsc()
+        Kzz = model.pattern.reduced(K0)
         U = U0 + g * dd + T @ spla.spsolve(Kzz, -(TT @ (K0 @ (g * dd))))
     prev, dU, best = np.inf, None, None
     for it in range(1, max_iter + 1):
@@ -359,7 +360,7 @@ def _newton(model: _Model, U0, state0, K0, d0, d1, rtol, max_iter, weight=None, 
             U = U - dU
             continue
         prev = rnorm
-        Kzz = (TT @ K @ T).tocsc()
+        Kzz = model.pattern.reduced(K)
         dU = T @ spla.spsolve(Kzz, -R)
         U = U + dU
     if best is not None:

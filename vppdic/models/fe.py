@@ -46,14 +46,13 @@ import math
 import time
 
 import numpy as np
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.interpolate import PchipInterpolator
 
 from vppdic.mechanics.fourpoint import shear_span_mm
+from vppdic.models.fe_assembly import FixedPattern
 from vppdic.models.fe_material import (elastic_matrix, indefinite, instability_report,
                                        viscous_return_map)
-from vppdic.models.fe_assembly import FixedPattern
 from vppdic.models.fe_mesh import Mesh, b_matrices, constraints  # noqa: F401  (Mesh re-exported)
 from vppdic.models.jcp_law import UniaxialLaw
 

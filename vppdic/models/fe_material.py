@@ -19,7 +19,8 @@ which stays smooth at ebar = 0 although ``d sigma_y / d ebar`` is infinite there
 solved by Newton safeguarded by bisection. With the sharp switch the return path may cross
 I1 = 0 at a known ``dg0``: the root lies before it (first branch), at it (the point is held on
 the branch boundary, q between the two radii) or after it (second branch). With the band the
-residual ``q - R(ebar, I1)`` is solved by Illinois regula falsi on its bracket.
+residual ``q - R(ebar, I1)`` is solved by Illinois regula falsi on its bracket. Both scalar
+solves run compiled, point by point (:mod:`vppdic.models.fe_return`).
 
 Consistent tangent, with ``Xi = [C^-1 + dg P]^-1``, ``v = Xi P sigma``,
 ``n = (1 - 2/3 H dg) (3/2) P sigma / q - R_I m`` (``m = [1, 1, 0]``, ``R_I = dR/dI1``):

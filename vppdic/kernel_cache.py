@@ -31,8 +31,8 @@ PACKAGE = Path(os.path.abspath(os.path.dirname(__file__)))  # as numba names the
 #: (paths relative to the package; a test keeps this list equal to what the sources say)
 KERNEL_SOURCES = (
     "bench/dic.py", "dic/checks.py", "dic/icgn.py", "dic/interp.py", "dic/quality.py",
-    "dic/warmstart.py",
-    "models/fe_return.py", "models/fibre.py", "models/jcp_update.py", "synth/render.py", "testing/dic_images.py",
+    "dic/warmstart.py", "models/fe_return.py", "models/fibre.py", "models/jcp_update.py",
+    "synth/render.py", "testing/dic_images.py",
     "dic/__init__.py", "dic/guess.py", "mechanics/fourpoint.py", "models/jcp_law.py",
     "status.py", "testing/__init__.py",
 )

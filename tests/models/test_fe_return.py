@@ -35,11 +35,24 @@ def test_branch_root_recovers_a_planted_root():
     n = rng.uniform(0.2, 1.0, m)
     ebn = ((q_true - A) / B) ** (1 / n) - (2 / 3) * dg_true * q_true
     keep = ebn >= 0
-    args = [x[keep] for x in (w1, w2)] + [c1, c2] + [x[keep] for x in (ebn, A, B, n)]
-    lo, hi = np.zeros(keep.sum()), np.full(keep.sum(), 1.0)
-    dg = fe_return.branch_roots(*args, lo, hi, 1e-13, 80)
-    assert keep.sum() > 100
-    np.testing.assert_allclose(dg, dg_true[keep], rtol=1e-9)
+    k = np.flatnonzero(keep)
+    lo, hi = np.zeros(k.size), np.full(k.size, 1.0)
+    dg = fe_return.branch_roots(k, w1, w2, c1, c2, ebn, A, B, n, lo, hi, 1e-13, 80)
+    assert k.size > 100
+    np.testing.assert_allclose(dg, dg_true[k], rtol=1e-9)
+    # G changes sign at the root: negative a little below it, positive a little above
+    sub = (w1[k], w2[k], c1, c2, ebn[k], A[k], B[k], n[k])
+    assert np.all(fe_return.branch_G(dg_true[k] * (1 - 1e-6), *sub) < 0)
+    assert np.all(fe_return.branch_G(dg_true[k] * (1 + 1e-6), *sub) > 0)
+    np.testing.assert_allclose(fe_return.branch_G(dg_true[k], *sub), 0.0, atol=1e-12)
+
+
+def test_q_values_follow_the_scaled_trial_stress():
+    rng = np.random.default_rng(7)
+    _a1, w1, w2, c1, c2 = _path(rng, 200)
+    dg = rng.uniform(0.0, 0.3, 200)
+    np.testing.assert_allclose(fe_return.q_values(dg, w1, w2, c1, c2), _q(dg, w1, w2, c1, c2),
+                               rtol=1e-14)
 
 
 @pytest.mark.parametrize("frozen", [False, True])

@@ -68,7 +68,8 @@ class FixedPattern:
     def reduced(self, K: sp.csr_matrix) -> sp.csc_matrix:
         """``T^T K T`` (CSC, for SuperLU) of a ``K`` from :meth:`global_matrix`."""
         same = K.shape == self.shape and K.nnz == self.nnz and (
-            np.shares_memory(K.indices, self.k_indices) or np.array_equal(K.indices, self.k_indices))
+            np.shares_memory(K.indices, self.k_indices)
+            or np.array_equal(K.indices, self.k_indices))
         if not same:
             raise ValueError("reduced(): K must come from global_matrix() of this pattern")
         return sp.csc_matrix((self.M @ K.data, self.z_indices, self.z_indptr), shape=self.z_shape)

@@ -101,13 +101,6 @@ def return_map(strain, eps_p, ebar, law, nu: float, *, weight=None, tol: float =
     c2 = E / (1.0 + nu)  # = 2 G
     ebn = ebar[i]
 
-    def q_of(dg, k):
-        f1, f2 = 1.0 / (1.0 + c1 * dg), 1.0 / (1.0 + c2 * dg)
-        fbar = 0.5 * (w1[k] * f1 * f1 + w2[k] * f2 * f2)
-        q = np.sqrt(3.0 * fbar)
-        dq = 1.5 * -(w1[k] * c1 * f1**3 + w2[k] * c2 * f2**3) / q
-        return q, dq
-
     r_min = np.minimum(At + Bt * ebn**nt, Ac + Bc * ebn**nc)
     hi = (q_tr[i] / r_min - 1.0) / min(c1, c2)  # q(hi) <= R_min(ebar_n) <= R: bracket end
     dg = np.zeros(i.size)
@@ -132,16 +125,15 @@ def return_map(strain, eps_p, ebar, law, nu: float, *, weight=None, tol: float =
         first = (np.where(tens, At, Ac), np.where(tens, Bt, Bc), np.where(tens, nt, nc))
         second = (np.where(tens, Ac, At), np.where(tens, Bc, Bt), np.where(tens, nc, nt))
         end1 = np.minimum(hi, dg0)
-        k = np.arange(i.size)
-        G1_end = _G(end1, k, q_of, ebn, *first)
+        G1_end = fe_return.branch_G(end1, w1, w2, c1, c2, ebn, *first)
         in_first = (dg0 >= hi) | (G1_end >= 0.0)
         k1 = np.flatnonzero(in_first)
-        dg[k1] = _branch_solve(k1, np.zeros(k1.size), end1[k1], (w1, w2, c1, c2), ebn, first,
-                               tol, max_iter)
+        dg[k1] = fe_return.branch_roots(k1, w1, w2, c1, c2, ebn, *first, np.zeros(k1.size),
+                                        end1[k1], tol, max_iter)
         rest = np.flatnonzero(~in_first)
         if rest.size:
             d0 = dg0[rest]
-            q0 = q_of(d0, rest)[0]
+            q0 = fe_return.q_values(d0, w1[rest], w2[rest], c1, c2)
             e0 = ebn[rest] + (2.0 / 3.0) * d0 * q0
             r_big = np.maximum(first[0][rest] + first[1][rest] * e0 ** first[2][rest],
                                second[0][rest] + second[1][rest] * e0 ** second[2][rest])
@@ -149,8 +141,8 @@ def return_map(strain, eps_p, ebar, law, nu: float, *, weight=None, tol: float =
             hold[rest[on_boundary]] = True
             dg[rest[on_boundary]] = d0[on_boundary]
             k2 = rest[~on_boundary]
-            dg[k2] = _branch_solve(k2, dg0[k2], hi[k2], (w1, w2, c1, c2), ebn, second, tol,
-                                   max_iter)
+            dg[k2] = fe_return.branch_roots(k2, w1, w2, c1, c2, ebn, *second, dg0[k2], hi[k2],
+                                            tol, max_iter)
     f1, f2 = 1.0 / (1.0 + c1 * dg), 1.0 / (1.0 + c2 * dg)
     b1, b2, b3 = a1 * f1, a2 * f2, a3 * f2
     b1 = np.where(hold, -off / _R2, b1)  # exactly on I1 = 0
@@ -277,18 +269,3 @@ def _slopes(law, ebar, i1, weight=None):
     else:
         R_I = np.zeros_like(ebar)
     return H, R_I
-
-
-def _G(dg, k, q_of, ebn, A, B, n):
-    q = q_of(dg, k)[0]
-    r = np.maximum(q - A[k], 0.0) / B[k]
-    return ebn[k] + (2.0 / 3.0) * dg * q - r ** (1.0 / n[k])
-
-
-def _branch_solve(k, lo, hi, path, ebn, consts, tol, max_iter):
-    """Root of the inverse form G on [lo, hi] (G(lo) < 0 <= G(hi)) for points ``k``
-    (:func:`vppdic.models.fe_return.branch_roots`; ``path = (w1, w2, c1, c2)``)."""
-    w1, w2, c1, c2 = path
-    A, B, n = consts
-    return fe_return.branch_roots(w1[k], w2[k], c1, c2, ebn[k], A[k], B[k], n[k], lo, hi, tol,
-                                  max_iter)

@@ -17,7 +17,9 @@ array bookkeeping that dominated the FE solver's time (many small arrays of plas
   I1(dg)) = 0``, ``ebar(dg) = ebar_n + 2/3 dg q``, with the radius blended by the tension
   weight of ``I1(dg)`` or by a frozen weight, by Illinois regula falsi on ``[0, hi]``.
 * :func:`branch_roots` - one branch of Eq. 32 in the inverse-hardening form ``G(dg) = ebar_n +
-  2/3 dg q - ((q - A) / B)^(1/n) = 0`` on ``[lo, hi]``, by Newton safeguarded by bisection.
+  2/3 dg q - ((q - A) / B)^(1/n) = 0`` on ``[lo, hi]``, by Newton safeguarded by bisection;
+  :func:`branch_G` evaluates G (which branch holds the root) and :func:`q_values` q, so that
+  the return map writes neither formula out again.
 """
 from __future__ import annotations
 
@@ -98,16 +100,23 @@ def band_roots(w1, w2, c1, c2, ebn, a1, off, hi, w_frozen, frozen, consts, tol, 
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _branch_G(d, w1, w2, c1, c2, ebn, A, B, inv_n):
+    """(G, dG/d dg) of Eq. 32's inverse form at multiplier ``d``, ``inv_n = 1 / n``."""
+    q, dq = q_path(d, w1, w2, c1, c2)
+    r = max(q - A, 0.0) / B
+    G = ebn + (2.0 / 3.0) * d * q - r**inv_n
+    dG = (2.0 / 3.0) * (q + d * dq) - inv_n * r ** (inv_n - 1.0) * dq / B
+    return G, dG
+
+
+@numba.njit(cache=True, error_model="numpy")
 def _branch_root(w1, w2, c1, c2, ebn, A, B, n, lo, hi, tol, max_iter):
     """Root of G on [lo, hi] (G(lo) < 0 <= G(hi)): Newton, bisection when it leaves the
     bracket; the bracket shrinks with every iterate."""
     d = lo
     inv_n = 1.0 / n
     for _ in range(max_iter):
-        q, dq = q_path(d, w1, w2, c1, c2)
-        r = max(q - A, 0.0) / B
-        G = ebn + (2.0 / 3.0) * d * q - r**inv_n
-        dG = (2.0 / 3.0) * (q + d * dq) - inv_n * r ** (inv_n - 1.0) * dq / B
+        G, dG = _branch_G(d, w1, w2, c1, c2, ebn, A, B, inv_n)
         if G < 0.0:
             lo = d
         else:
@@ -124,11 +133,31 @@ def _branch_root(w1, w2, c1, c2, ebn, A, B, n, lo, hi, tol, max_iter):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def branch_roots(w1, w2, c1, c2, ebn, A, B, n, lo, hi, tol, max_iter):
-    """dg of every point on one branch each (arrays ``(m,)``: the branch constants ``A, B,
-    n`` per point)."""
-    out = np.empty(lo.size)
-    for k in range(lo.size):
-        out[k] = _branch_root(w1[k], w2[k], c1, c2, ebn[k], A[k], B[k], n[k], lo[k], hi[k],
+def branch_roots(k, w1, w2, c1, c2, ebn, A, B, n, lo, hi, tol, max_iter):
+    """dg of the points ``k`` (indices into the per-point arrays ``w1, w2, ebn`` and the
+    branch constants ``A, B, n``), each on the bracket ``[lo[j], hi[j]]`` of ``k[j]``."""
+    out = np.empty(k.size)
+    for j in range(k.size):
+        i = k[j]
+        out[j] = _branch_root(w1[i], w2[i], c1, c2, ebn[i], A[i], B[i], n[i], lo[j], hi[j],
                               tol, max_iter)
+    return out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def branch_G(dg, w1, w2, c1, c2, ebn, A, B, n):
+    """G of Eq. 32's inverse form at ``dg`` for every point (arrays ``(m,)``): the sign tells
+    whether a branch's root lies below ``dg``."""
+    out = np.empty(dg.size)
+    for i in range(dg.size):
+        out[i] = _branch_G(dg[i], w1[i], w2[i], c1, c2, ebn[i], A[i], B[i], 1.0 / n[i])[0]
+    return out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def q_values(dg, w1, w2, c1, c2):
+    """q [MPa] at ``dg`` along every point's return path (arrays ``(m,)``)."""
+    out = np.empty(dg.size)
+    for i in range(dg.size):
+        out[i] = q_path(dg[i], w1[i], w2[i], c1, c2)[0]
     return out

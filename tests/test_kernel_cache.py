@@ -72,6 +72,27 @@ def test_check_removes_cached_kernels_only_when_a_source_changed(tmp_path):
     assert kernel_cache.check(tmp_path, sources) == 2  # a source went missing
 
 
+def test_a_run_with_numba_cache_dir_leaves_the_in_tree_cache_alone(tmp_path, monkeypatch):
+    # one stamp per cache: a process with NUMBA_CACHE_DIR set (a test, a benchmark) must not
+    # make the next ordinary import distrust, and empty, the cache beside the sources
+    root = tmp_path / "pkg"
+    root.mkdir()
+    (root / "a.py").write_text("x = 1\n")
+    in_tree = root / "__pycache__" / "a.f-1.py311.nbi"
+    own = tmp_path / "nbcache"
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    assert kernel_cache.check(root, ("a.py",)) == 0  # first stamp, nothing cached yet
+    in_tree.write_bytes(b"machine code")
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(own))
+    assert kernel_cache.stamp_path(root).parent == own
+    assert kernel_cache.check(root, ("a.py",)) == 0  # its own cache: empty, stamp written
+    assert kernel_cache.check(root, ("a.py",)) == 0
+    monkeypatch.delenv("NUMBA_CACHE_DIR")
+    assert kernel_cache.check(root, ("a.py",)) == 0 and in_tree.exists()
+    (root / "a.py").write_text("x = 2\n")  # an edit still empties it
+    assert kernel_cache.check(root, ("a.py",)) == 1 and not in_tree.exists()
+
+
 @pytest.mark.parametrize("own_cache_dir", [False, True], ids=["in-tree", "NUMBA_CACHE_DIR"])
 def test_edit_of_a_called_module_reaches_a_cached_kernel(tmp_path, monkeypatch, own_cache_dir):
     """A cached kernel in a.py calls a jitted function and reads a constant of b.py. numba
@@ -119,3 +140,41 @@ def test_edit_of_a_called_module_reaches_a_cached_kernel(tmp_path, monkeypatch, 
     (pkg / "b.py").write_text((pkg / "b.py").read_text().replace("K = 1.0", "K = 10.0")
                               .replace("2.0 * x", "3.0 * x"))
     assert run() == 13.0
+
+
+def test_module_names_are_the_import_names_of_the_sources():
+    names = kernel_cache.module_names(("dic/icgn.py", "dic/__init__.py", "status.py"))
+    assert names == ["vppdic.dic.icgn", "vppdic.dic", "vppdic.status"]
+    for name in kernel_cache.module_names():
+        assert _module_file(name) is not None, name
+
+
+def test_compile_counts_see_each_kernel_this_process_loads_or_compiles():
+    import numpy as np
+
+    from vppdic.models import fe_return
+
+    def total():
+        c = kernel_cache.compile_counts()
+        assert set(c) == {"kernels_loaded", "kernels_compiled"}
+        return c["kernels_loaded"] + c["kernels_compiled"]
+
+    before = total()
+    x = np.ones(3, np.float32)  # a signature the solver never uses: new to this process
+    assert np.allclose(fe_return.q_values(x, x, x, 1.0, 2.0), np.sqrt(1.5 * (0.25 + 1 / 9)))
+    after = total()
+    assert after >= before + 1
+    fe_return.q_values(x, x, x, 1.0, 2.0)  # the same signature again: nothing new
+    assert total() == after
+
+
+def test_fullscale_line_says_when_a_timing_includes_compiling():
+    from vppdic.bench import fullscale
+
+    extra = {"load_avg_1min_before": 1.0, "load_avg_1min_after": 1.2}
+    warm = fullscale.Result("dic", 10, "ok", 5.0, 600.0, "",
+                            extra={**extra, "kernels_loaded": 40, "kernels_compiled": 0})
+    cold = fullscale.Result("dic", 10, "ok", 65.0, 800.0, "",
+                            extra={**extra, "kernels_loaded": 0, "kernels_compiled": 40})
+    assert "compile" not in fullscale._fmt(warm)
+    assert "compile included (40 kernels)" in fullscale._fmt(cold)

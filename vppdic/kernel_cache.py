@@ -10,7 +10,8 @@ so this is the problem of source checkouts and editable installs.
 
 :func:`check`, run when :mod:`vppdic` is imported (before any kernel is loaded), hashes the
 contents of :data:`KERNEL_SOURCES` - every module with cached kernels and every package module
-they import directly - and compares the digest with the stamp left next to the cache. If they
+they import directly - and compares the digest with the stamp left next to the cache (one
+stamp per cache: beside the sources, or in ``NUMBA_CACHE_DIR`` when that is set). If they
 differ, every cached kernel of the package is removed, so numba compiles afresh and caches the
 new code; the new stamp is written. The comparison costs about 2 ms; a fresh checkout
 only writes the stamp.
@@ -19,6 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 try:  # serialises concurrent imports (workflow jobs starting together); POSIX only
@@ -40,9 +42,8 @@ STAMP = "kernel-sources.sha256"
 
 
 def sources_digest(root: Path = PACKAGE, sources=KERNEL_SOURCES) -> str:
-    """sha256 over the names and contents of ``sources`` (a missing file counts as such) and
-    the ``NUMBA_CACHE_DIR`` in use."""
-    h = hashlib.sha256(os.environ.get("NUMBA_CACHE_DIR", "").encode() + b"\0")
+    """sha256 over the names and contents of ``sources`` (a missing file counts as such)."""
+    h = hashlib.sha256()
     for rel in sources:
         h.update(rel.encode() + b"\0")
         try:
@@ -68,6 +69,19 @@ def cached_files(root: Path = PACKAGE, sources=KERNEL_SOURCES) -> list[Path]:
     return found
 
 
+def stamp_path(root: Path = PACKAGE) -> Path:
+    """Where the digest of the sources behind a cache is kept: beside the cache it describes,
+    ``root/__pycache__/`` or, with ``NUMBA_CACHE_DIR`` set, that folder (named after ``root``).
+    One stamp per cache, so that a process run with ``NUMBA_CACHE_DIR`` (a test, a benchmark)
+    neither trusts nor empties the cache beside the sources, and the other way round."""
+    base = os.environ.get("NUMBA_CACHE_DIR")
+    if not base:
+        return Path(root) / "__pycache__" / STAMP
+    folder = os.path.abspath(root)
+    tag = hashlib.sha1(folder.encode()).hexdigest()[:16]
+    return Path(base) / f"{os.path.basename(folder)}_{tag}.{STAMP}"
+
+
 def _stamp_is(stamp: Path, digest: str) -> bool:
     try:
         return stamp.read_text().strip() == digest
@@ -77,18 +91,17 @@ def _stamp_is(stamp: Path, digest: str) -> bool:
 
 def check(root: Path = PACKAGE, sources=KERNEL_SOURCES) -> int:
     """Remove the cached kernels of ``root`` (:func:`cached_files`) if ``sources`` changed
-    since the stamp in ``root/__pycache__`` was written, then write the stamp. Returns the
-    number of cache files removed: 0 when the stamp matches, or when the folder cannot be
-    written (a read-only install, where numba keeps its cache elsewhere)."""
+    since the stamp of that cache (:func:`stamp_path`) was written, then write the stamp.
+    Returns the number of cache files removed: 0 when the stamp matches, or when the folder
+    cannot be written (a read-only install, where numba keeps its cache elsewhere)."""
     root = Path(root)
-    cache = root / "__pycache__"
-    stamp = cache / STAMP
+    stamp = stamp_path(root)
     digest = sources_digest(root, sources)
     if _stamp_is(stamp, digest):
         return 0
     try:
-        cache.mkdir(exist_ok=True)
-        lock = open(cache / "kernel-sources.lock", "a")
+        stamp.parent.mkdir(parents=True, exist_ok=True)
+        lock = open(stamp.parent / "kernel-sources.lock", "a")
     except OSError:
         return 0
     removed = 0
@@ -103,10 +116,40 @@ def check(root: Path = PACKAGE, sources=KERNEL_SOURCES) -> int:
                 removed += 1
             except FileNotFoundError:
                 pass
-        tmp = stamp.with_name(f"{STAMP}.{os.getpid()}.tmp")
+        tmp = stamp.with_name(f"{stamp.name}.{os.getpid()}.tmp")
         try:
             tmp.write_text(digest + "\n")
             os.replace(tmp, stamp)
         except OSError:
             pass
     return removed
+
+
+def module_names(sources=KERNEL_SOURCES) -> list[str]:
+    """The import names of ``sources`` (``dic/icgn.py`` -> ``vppdic.dic.icgn``,
+    ``dic/__init__.py`` -> ``vppdic.dic``)."""
+    names = []
+    for rel in sources:
+        parts = rel[:-3].split("/")
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        names.append(".".join([__package__ or "vppdic", *parts]))
+    return names
+
+
+def compile_counts(sources=KERNEL_SOURCES) -> dict[str, int]:
+    """How many kernels this process has loaded from numba's cache (``kernels_loaded``) and
+    how many it compiled (``kernels_compiled``), counted per function and signature over the
+    jitted functions of the already imported modules of ``sources`` (nothing is imported).
+    A timing whose ``kernels_compiled`` is above 0 includes compile time."""
+    from numba.core.dispatcher import Dispatcher
+
+    seen, loaded, compiled = set(), 0, 0
+    for name in module_names(sources):
+        module = sys.modules.get(name)
+        for obj in vars(module).values() if module is not None else ():
+            if isinstance(obj, Dispatcher) and id(obj) not in seen:
+                seen.add(id(obj))
+                loaded += sum(obj.stats.cache_hits.values())
+                compiled += sum(obj.stats.cache_misses.values())
+    return {"kernels_loaded": loaded, "kernels_compiled": compiled}

@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from vppdic import resources
+from vppdic import kernel_cache, resources
 from vppdic.bench.folders import subset_folder
 from vppdic.bench.naive_reference import machine_reference
 
@@ -140,7 +140,7 @@ def _worker(stage: Stage, values: dict[str, Any], config: dict[str, Any], conn) 
 
         func, why = lookup(stage)
         if func is None:
-            conn.send(("missing", math.nan, math.nan, why))
+            conn.send(("missing", math.nan, math.nan, why, {}))
             return
         values = dict(values)
         if stage.section is not None:
@@ -153,15 +153,15 @@ def _worker(stage: Stage, values: dict[str, Any], config: dict[str, Any], conn) 
             waits = sorted({producers[ALIASES[n]] for n in unmet if ALIASES.get(n) in producers})
             why = (f"needs the output of {', '.join(waits)}, which did not run" if waits else
                    f"{stage.function} needs {unmet}, which the benchmark cannot supply")
-            conn.send(("missing", math.nan, math.nan, why))
+            conn.send(("missing", math.nan, math.nan, why, {}))
             return
         t0 = time.perf_counter()
         func(**kwargs)
         seconds = time.perf_counter() - t0
         peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-        conn.send(("ok", seconds, peak_mb, ""))
+        conn.send(("ok", seconds, peak_mb, "", kernel_cache.compile_counts()))
     except Exception as exc:  # noqa: BLE001 - reported, the benchmark goes on
-        conn.send(("failed", math.nan, math.nan, f"{type(exc).__name__}: {exc}"))
+        conn.send(("failed", math.nan, math.nan, f"{type(exc).__name__}: {exc}", {}))
     finally:
         conn.close()
 
@@ -175,14 +175,15 @@ def run_stage(stage: Stage, values: dict[str, Any], config: dict[str, Any],
     proc.start()
     child.close()
     try:
-        status, seconds, peak, message = parent.recv()
+        status, seconds, peak, message, kernels = parent.recv()
     except EOFError:
-        status, seconds, peak, message = "failed", math.nan, math.nan, "worker died"
+        status, seconds, peak, message, kernels = "failed", math.nan, math.nan, "worker died", {}
     proc.join()
     if proc.exitcode not in (0, None) and status == "ok":
         status, message = "failed", f"worker exit code {proc.exitcode}"
-    load = {"load_avg_1min_before": load_before, "load_avg_1min_after": os.getloadavg()[0]}
-    return Result(stage.name, frames, status, seconds, peak, message, extra=load)
+    extra = {"load_avg_1min_before": load_before, "load_avg_1min_after": os.getloadavg()[0],
+             **kernels}
+    return Result(stage.name, frames, status, seconds, peak, message, extra=extra)
 
 
 def linear_fit(frames: list[int], seconds: list[float]) -> tuple[float, float]:
@@ -286,7 +287,9 @@ def _fmt(res: Result) -> str:
            else " " * 16)
     load = res.extra.get("load_avg_1min_before"), res.extra.get("load_avg_1min_after")
     at = f"  load {load[0]:.1f}-{load[1]:.1f}" if None not in load else ""
-    return f"{res.seconds:8.2f} s  {fps}  peak {res.peak_rss_mb:7.0f} MB{at}"
+    n = res.extra.get("kernels_compiled", 0)
+    compiled = f"  compile included ({n} kernels)" if n else ""
+    return f"{res.seconds:8.2f} s  {fps}  peak {res.peak_rss_mb:7.0f} MB{at}{compiled}"
 
 
 def summarise(results: list[Result], frames: list[int]) -> dict[str, Any]:

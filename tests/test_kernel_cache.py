@@ -178,3 +178,19 @@ def test_fullscale_line_says_when_a_timing_includes_compiling():
                             extra={**extra, "kernels_loaded": 0, "kernels_compiled": 40})
     assert "compile" not in fullscale._fmt(warm)
     assert "compile included (40 kernels)" in fullscale._fmt(cold)
+
+
+def test_fullscale_fit_leaves_out_a_run_that_compiled():
+    from vppdic.bench import fullscale
+
+    def run(frames, seconds, compiled):
+        return fullscale.Result("dic", frames, "ok", seconds, 600.0, "",
+                                extra={"kernels_compiled": compiled})
+
+    fits = fullscale.summarise([run(3, 133.3, 47), run(540, 441.3, 0)], [3, 540])["fits"]
+    assert fits["dic"]["a_s"] == 0.0 and fits["dic"]["t_540_s"] == 441.3
+    assert abs(fits["dic"]["b_s_per_frame"] - 441.3 / 540) < 1e-12
+    both_cold = fullscale.summarise([run(3, 133.3, 47), run(540, 541.3, 47)], [3, 540])["fits"]
+    # nothing cached to prefer: both runs used, the compile shows as the fixed cost
+    assert abs(both_cold["dic"]["b_s_per_frame"] - (541.3 - 133.3) / 537) < 1e-9
+    assert both_cold["dic"]["a_s"] > 130.0

@@ -297,6 +297,8 @@ def summarise(results: list[Result], frames: list[int]) -> dict[str, Any]:
     per_test, dic_s, n_ok = 0.0, 0.0, 0
     for stage in STAGES:
         ok = [r for r in results if r.stage == stage.name and r.status == "ok"]
+        # a run that compiled kernels measures numba: left out when a cached run exists
+        ok = [r for r in ok if not r.extra.get("kernels_compiled")] or ok
         if not ok:
             why = next((r.message for r in results if r.stage == stage.name), "not run")
             lines.append(f"  {stage.name:<10} MISSING ({why})")
@@ -371,7 +373,8 @@ def main(argv: list[str] | None = None) -> int:
         results.extend(run_subset(full, out_root, n, config, args.threads))
     reference = machine_reference(results, out_root, args.reference_frames)
     summary = summarise(results, sorted(set(args.frames)))
-    print("per stage (linear fit over the frame counts run):")
+    print("per stage (linear fit over the frame counts run; a run that compiled kernels is left "
+          "out when a run with them cached exists):")
     print("\n".join(summary["lines"]))
     proj = summary["projection"]
     if proj:

@@ -772,8 +772,10 @@ def propagate(sources, state, nbr, region, nreg, ref, cur, h, kind, deg, max_ite
     neighbour. Returns the number of points solved.
     """
     counts = np.zeros(nreg, np.int64)
+    # reg passed as int64: the parallel loop types its index int64 and, once made parallel,
+    # uint64, and each type would compile the region solver once more
     for reg in nb.prange(nreg):
-        counts[reg] = _propagate_region(reg, sources, state, nbr, region, ref, cur, h, kind,
-                                        deg, max_iter, tols, min_zncc, max_move, out_p,
-                                        out_zncc, out_it, out_status)
+        counts[reg] = _propagate_region(np.int64(reg), sources, state, nbr, region, ref, cur,
+                                        h, kind, deg, max_iter, tols, min_zncc, max_move,
+                                        out_p, out_zncc, out_it, out_status)
     return counts.sum()

@@ -517,8 +517,11 @@ def _block_linear(c, px, py, nrows, m, g):
 
 @nb.njit(cache=True)
 def interp_row(c, px, py, m, kind, g):
-    """:func:`interp_block` for one row of ``m`` positions."""
-    interp_block(c, px, py, 1, m, kind, g)
+    """:func:`interp_block` for one row of ``m`` positions. The counts and the kind are passed
+    as plain int64: a constant argument would be typed as a literal, and numba would compile
+    another specialisation of the whole interpolation for it (22 s of a first run's compile
+    on a slow day), where this one is the IC-GN kernel's own."""
+    interp_block(c, px, py, np.int64(1), np.int64(m), np.int64(kind), g)
 
 
 @nb.njit(cache=True, parallel=True)
@@ -550,7 +553,7 @@ def _nodes(c, kind, out):
     for y in nb.prange(1, rows - 2):
         px = np.arange(1, cols - 2).astype(np.float64)
         py = np.full(m, float(y))
-        interp_block(c, px, py, 1, m, kind, out[y, 1:cols - 2])
+        interp_block(c, px, py, np.int64(1), m, kind, out[y, 1:cols - 2])  # see interp_row
 
 
 def node_values(coef: np.ndarray, kind: int, h: int) -> np.ndarray:

@@ -84,7 +84,7 @@ def test_a_run_with_numba_cache_dir_leaves_the_in_tree_cache_alone(tmp_path, mon
     assert kernel_cache.check(root, ("a.py",)) == 0  # first stamp, nothing cached yet
     in_tree.write_bytes(b"machine code")
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(own))
-    assert kernel_cache.stamp_path(root).parent == own
+    assert kernel_cache.stamp_path(root).parent.parent == own  # in numba's folder for root
     assert kernel_cache.check(root, ("a.py",)) == 0  # its own cache: empty, stamp written
     assert kernel_cache.check(root, ("a.py",)) == 0
     monkeypatch.delenv("NUMBA_CACHE_DIR")

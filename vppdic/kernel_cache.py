@@ -54,32 +54,36 @@ def sources_digest(root: Path = PACKAGE, sources=KERNEL_SOURCES) -> str:
     return h.hexdigest()
 
 
+def _numba_folder(base: str, folder: str) -> Path:
+    """The folder numba caches a source folder's kernels in under ``NUMBA_CACHE_DIR=base``:
+    ``<folder name>_<sha1 of its absolute path>``."""
+    return Path(base) / f"{os.path.basename(folder)}_{hashlib.sha1(folder.encode()).hexdigest()}"
+
+
 def cached_files(root: Path = PACKAGE, sources=KERNEL_SOURCES) -> list[Path]:
     """numba's cache files for the modules under ``root``: ``**/__pycache__/*.nbi, *.nbc``,
-    or with ``NUMBA_CACHE_DIR`` set the folder numba names after each source folder
-    there (``<folder name>_<sha1 of its absolute path>``)."""
+    or with ``NUMBA_CACHE_DIR`` set the folder numba names after each source folder there
+    (:func:`_numba_folder`)."""
     base = os.environ.get("NUMBA_CACHE_DIR")
     if not base:
         return sorted(Path(root).rglob("__pycache__/*.nb[ic]"))
     folders = {os.path.dirname(os.path.abspath(Path(root) / rel)) for rel in sources}
     found = []
     for folder in sorted(folders):
-        sub = f"{os.path.basename(folder)}_{hashlib.sha1(folder.encode()).hexdigest()}"
-        found += sorted((Path(base) / sub).glob("*.nb[ic]"))
+        found += sorted(_numba_folder(base, folder).glob("*.nb[ic]"))
     return found
 
 
 def stamp_path(root: Path = PACKAGE) -> Path:
     """Where the digest of the sources behind a cache is kept: beside the cache it describes,
-    ``root/__pycache__/`` or, with ``NUMBA_CACHE_DIR`` set, that folder (named after ``root``).
-    One stamp per cache, so that a process run with ``NUMBA_CACHE_DIR`` (a test, a benchmark)
-    neither trusts nor empties the cache beside the sources, and the other way round."""
+    in ``root/__pycache__/`` or, with ``NUMBA_CACHE_DIR`` set, in the folder numba uses there
+    for ``root`` itself. One stamp per cache, so that a process run with ``NUMBA_CACHE_DIR``
+    (a test, a benchmark) neither trusts nor empties the cache beside the sources, and the
+    other way round."""
     base = os.environ.get("NUMBA_CACHE_DIR")
     if not base:
         return Path(root) / "__pycache__" / STAMP
-    folder = os.path.abspath(root)
-    tag = hashlib.sha1(folder.encode()).hexdigest()[:16]
-    return Path(base) / f"{os.path.basename(folder)}_{tag}.{STAMP}"
+    return _numba_folder(base, os.path.abspath(root)) / STAMP
 
 
 def _stamp_is(stamp: Path, digest: str) -> bool:

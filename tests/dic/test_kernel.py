@@ -98,6 +98,28 @@ def test_band_rows_bitwise_equal_to_per_pixel():
     assert taken[2] > 500 and taken[3] > 500, taken
 
 
+def test_subset_rows_of_every_kind_go_to_a_pass_that_gives_the_per_pixel_values():
+    """A whole warped subset through the kernel's block entry point, rows of every kind mixed:
+    contiguous, one crossing, two or three (band), steeper, stretched by two columns, a
+    quadratic row whose ends look contiguous but whose middle crosses a pixel row, and rows
+    against the edges where a pass's padding would leave the array. Each row is sent to one
+    pass by its extent; the values are bitwise the per-pixel evaluation either way."""
+    c = interp.coefficients(T.render((80, 120), seed=5), interp.BSPLINE3)
+    dx = np.arange(-12, 13, dtype=np.float64)
+    rows = [(40.3 + dx, 30.4 + 0 * dx), (40.3 + 1.02 * dx, 30.5 + 0.03 * dx),
+            (40.3 + dx, 30.5 + 0.1 * dx), (40.3 + dx, 30.5 - 0.12 * dx),
+            (40.3 + dx, 30.5 + 0.3 * dx), (40.3 + 1.09 * dx, 30.5 + 0.02 * dx),
+            (40.3 + dx, 30.5 + 0.004 * dx * dx), (13.1 + dx, 30.4 + 0.03 * dx),
+            (105.6 + dx, 30.4 + 0.1 * dx), (40.3 + dx, 2.2 + 0.04 * dx),
+            (40.3 + dx, 76.7 - 0.05 * dx)]
+    px = np.concatenate([r[0] for r in rows])
+    py = np.concatenate([r[1] for r in rows])
+    got = np.full(px.size, np.nan)
+    interp.interp_block(c, px, py, np.int64(len(rows)), np.int64(25), np.int64(interp.BSPLINE3),
+                        got)
+    assert np.array_equal(got, _scalar(c, px, py, interp.BSPLINE3))
+
+
 def test_band_pass_refuses_rows_it_cannot_take():
     """Four rows crossed, two columns crossed, or a band whose padding column would leave
     the array (last pixel at the right edge of the valid domain): the band pass declines

@@ -306,23 +306,31 @@ def interp_block(c, px, py, nrows, m, kind, g):
 
 @nb.njit(cache=True)
 def _block_bspline(c, px, py, nrows, m, g):
-    e = m - 1
+    """:func:`interp_block` for the B-spline: each row goes to the one pass its extent
+    (:func:`_row_extent`) calls for, with the row's views made once. Trying the passes in
+    turn until one accepted the row cost more than the per-pixel pass itself on steep rows
+    (each refused attempt made its own array views, an atomic reference count each): 49 vs
+    35 ns per pixel at a slope of 0.3, one thread, random rows of a 300 x 300 array."""
     for j in range(nrows):
         o = j * m
-        fx0 = np.floor(px[o])
-        fy0 = np.floor(py[o])
-        if np.floor(px[o + e]) == fx0 + e and np.floor(py[o + e]) == fy0:
-            iy = int(fy0)
-            ix = int(fx0)
+        pr = px[o:o + m]
+        qr = py[o:o + m]
+        gr = g[o:o + m]
+        x0, y0, kx, ky = _row_extent(pr, qr, m)
+        if kx == 0.0 and ky == 0.0:
+            iy = int(y0)
+            ix = int(x0)
             if _regular_bspline(c[iy - 1, ix - 1:ix + m + 2], c[iy, ix - 1:ix + m + 2],
                                 c[iy + 1, ix - 1:ix + m + 2], c[iy + 2, ix - 1:ix + m + 2],
-                                px[o:o + m], py[o:o + m], g[o:o + m], m, fx0, fy0):
+                                pr, qr, gr, m, x0, y0):
                 continue
-        elif _one_step_bspline(c, px[o:o + m], py[o:o + m], m, g[o:o + m]):
-            continue
-        elif _band_bspline(c, px[o:o + m], py[o:o + m], m, g[o:o + m]):
-            continue
-        _row_general(c, px[o:o + m], py[o:o + m], m, BSPLINE3, g[o:o + m])
+        elif kx <= 1.0 and ky <= 1.0:
+            if _one_step_bspline(c, pr, qr, m, gr):
+                continue
+        elif kx <= 1.0 and ky <= BAND_ROWS:
+            if _band_bspline(c, pr, qr, m, gr):
+                continue
+        _row_general(c, pr, qr, m, BSPLINE3, gr)
 
 
 @nb.njit(cache=True, inline="always")

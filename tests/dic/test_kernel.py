@@ -101,15 +101,17 @@ def test_band_rows_bitwise_equal_to_per_pixel():
 def test_subset_rows_of_every_kind_go_to_a_pass_that_gives_the_per_pixel_values():
     """A whole warped subset through the kernel's block entry point, rows of every kind mixed:
     contiguous, one crossing, two or three (band), steeper, stretched by two columns, a
-    quadratic row whose ends look contiguous but whose middle crosses a pixel row, and rows
-    against the edges where a pass's padding would leave the array. Each row is sent to one
+    quadratic row whose ends look contiguous but whose middle crosses a pixel row, one whose
+    ends look like one crossing but whose middle dips below both, and rows against the edges
+    (one where the band's padding would leave the array). Each row is sent to one
     pass by its extent; the values are bitwise the per-pixel evaluation either way."""
     c = interp.coefficients(T.render((80, 120), seed=5), interp.BSPLINE3)
     dx = np.arange(-12, 13, dtype=np.float64)
-    rows = [(40.3 + dx, 30.4 + 0 * dx), (40.3 + 1.02 * dx, 30.5 + 0.03 * dx),
+    rows = [(40.3 + dx, 30.4 + 0 * dx), (40.3 + 1.02 * dx, 30.9 + 0.03 * dx),
             (40.3 + dx, 30.5 + 0.1 * dx), (40.3 + dx, 30.5 - 0.12 * dx),
             (40.3 + dx, 30.5 + 0.3 * dx), (40.3 + 1.09 * dx, 30.5 + 0.02 * dx),
-            (40.3 + dx, 30.5 + 0.004 * dx * dx), (13.1 + dx, 30.4 + 0.03 * dx),
+            (40.3 + dx, 30.5 + 0.004 * dx * dx), (40.3 + dx, 30.02 + 0.04 * dx + 0.008 * dx * dx),
+            (13.1 + dx, 30.4 + 0.03 * dx),
             (105.6 + dx, 30.4 + 0.1 * dx), (40.3 + dx, 2.2 + 0.04 * dx),
             (40.3 + dx, 76.7 - 0.05 * dx)]
     px = np.concatenate([r[0] for r in rows])

@@ -307,30 +307,29 @@ def interp_block(c, px, py, nrows, m, kind, g):
 @nb.njit(cache=True)
 def _block_bspline(c, px, py, nrows, m, g):
     """:func:`interp_block` for the B-spline: each row goes to the one pass its extent
-    (:func:`_row_extent`) calls for, with the row's views made once. Trying the passes in
-    turn until one accepted the row cost more than the per-pixel pass itself on steep rows
-    (each refused attempt made its own array views, an atomic reference count each): 49 vs
-    35 ns per pixel at a slope of 0.3, one thread, random rows of a 300 x 300 array."""
+    (:func:`_row_extent`, read from its two ends) calls for. Trying the passes in turn until
+    one accepted the row cost more than the per-pixel pass itself on steep rows: each refused
+    attempt is a call that is handed its own views of the row, and a view handed to a call
+    keeps its reference counting (atomic updates in numba's runtime), which the compiler
+    drops only for views used inside this function. So the views are made in the branch
+    that uses them: the contiguous pass is inlined and its views cost nothing."""
     for j in range(nrows):
         o = j * m
-        pr = px[o:o + m]
-        qr = py[o:o + m]
-        gr = g[o:o + m]
-        x0, y0, kx, ky = _row_extent(pr, qr, m)
+        x0, y0, kx, ky = _row_extent(px, py, o, m)
         if kx == 0.0 and ky == 0.0:
             iy = int(y0)
             ix = int(x0)
             if _regular_bspline(c[iy - 1, ix - 1:ix + m + 2], c[iy, ix - 1:ix + m + 2],
                                 c[iy + 1, ix - 1:ix + m + 2], c[iy + 2, ix - 1:ix + m + 2],
-                                pr, qr, gr, m, x0, y0):
+                                px[o:o + m], py[o:o + m], g[o:o + m], m, x0, y0):
                 continue
         elif kx <= 1.0 and ky <= 1.0:
-            if _one_step_bspline(c, pr, qr, m, gr):
+            if _one_step_bspline(c, px[o:o + m], py[o:o + m], m, g[o:o + m]):
                 continue
         elif kx <= 1.0 and ky <= BAND_ROWS:
-            if _band_bspline(c, pr, qr, m, gr):
+            if _band_bspline(c, px[o:o + m], py[o:o + m], m, g[o:o + m]):
                 continue
-        _row_general(c, pr, qr, m, BSPLINE3, gr)
+        _row_general(c, px[o:o + m], py[o:o + m], m, BSPLINE3, g[o:o + m])
 
 
 @nb.njit(cache=True, inline="always")
@@ -342,16 +341,16 @@ def _pad5(w0, w1, w2, w3, e):
 
 
 @nb.njit(cache=True, inline="always")
-def _row_extent(pr, qr, m):
-    """Band origin of a row of m positions: the lowest stencil column net of the pixel step
-    (x0) and the lowest stencil row (y0) among its two ends, and how many columns (kx) and
-    rows (ky) the stencil moves along it (exact for affine rows; the pixel passes check every
-    pixel)."""
+def _row_extent(pr, qr, o, m):
+    """Band origin of the row of m positions that starts at index o: the lowest stencil column
+    net of the pixel step (x0) and the lowest stencil row (y0) among its two ends, and how
+    many columns (kx) and rows (ky) the stencil moves along it (exact for affine rows; the
+    pixel passes check every pixel)."""
     e = m - 1
-    ax = np.floor(pr[0])
-    bx = np.floor(pr[e]) - e
-    ay = np.floor(qr[0])
-    by = np.floor(qr[e])
+    ax = np.floor(pr[o])
+    bx = np.floor(pr[o + e]) - e
+    ay = np.floor(qr[o])
+    by = np.floor(qr[o + e])
     x0 = min(ax, bx)
     y0 = min(ay, by)
     return x0, y0, max(ax, bx) - x0, max(ay, by) - y0
@@ -367,7 +366,7 @@ def _one_step_bspline(c, pr, qr, m, gr):
     so the values are bitwise those of :func:`_row_general`. False (nothing written) if the row
     needs more than one step, or the 5 x 5 stencil would leave the array."""
     rows, cols = c.shape
-    x0, y0, kx, ky = _row_extent(pr, qr, m)
+    x0, y0, kx, ky = _row_extent(pr, qr, 0, m)
     if kx > 1.0 or ky > 1.0:
         return False
     iy = int(y0)
@@ -475,7 +474,7 @@ def _band_bspline(c, pr, qr, m, gr):
     those of :func:`_row_general`. False (nothing usable written) if the row needs more,
     or the band would leave the array."""
     rows, cols = c.shape
-    x0, y0, kx, ky = _row_extent(pr, qr, m)
+    x0, y0, kx, ky = _row_extent(pr, qr, 0, m)
     if kx > 1.0 or ky > BAND_ROWS:
         return False
     iy = int(y0)

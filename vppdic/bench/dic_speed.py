@@ -31,6 +31,7 @@ import cv2
 import numpy as np
 
 from vppdic.dic import Correlator, correlate, set_threads
+from vppdic.kernel_cache import compile_counts
 from vppdic.status import Status
 from vppdic.testing import dic_images as T
 
@@ -89,6 +90,7 @@ def run(repeats: int = 3, threads: tuple[int, ...] = (1, 2)) -> dict:
         set_threads(t)
         c = Correlator(ref, roi=ROI)
         seq[t] = (c, c.run(cur)[0])
+        c.run(nxt, seq[t][1])  # the warm-started path uses kernels a cold frame does not
 
     def case_naive():
         cv2.setNumThreads(1)
@@ -105,6 +107,7 @@ def run(repeats: int = 3, threads: tuple[int, ...] = (1, 2)) -> dict:
         cases[f"sequence t{t}"] = case_seq
     raw = {k: [] for k in cases}
     errs = {}
+    first_use = _kernel_uses()
     for _ in range(repeats):
         for name, fn in cases.items():
             out, wall, cpu = _timed(fn)
@@ -120,7 +123,16 @@ def run(repeats: int = 3, threads: tuple[int, ...] = (1, 2)) -> dict:
                     shp = (ys.size, xs.size)
                     errs[name] = _err(p[:, 0].reshape(shp), p[:, 3].reshape(shp),
                                       (st == Status.OK).reshape(shp), xs, ys, f2)
-    return {"points": n, "raw": raw, "errors": errs, "repeats": repeats, "threads": threads}
+    first_use = _kernel_uses() - first_use
+    return {"points": n, "raw": raw, "errors": errs, "repeats": repeats, "threads": threads,
+            "kernels_first_used_while_timed": first_use}
+
+
+def _kernel_uses() -> int:
+    """Kernels (function and signature) this process has loaded or compiled so far: a rise
+    during the timed repeats means a repeat paid for loading or compiling one."""
+    counts = compile_counts()
+    return counts["kernels_loaded"] + counts["kernels_compiled"]
 
 
 def report(res: dict) -> list[str]:
@@ -144,6 +156,9 @@ def report(res: dict) -> list[str]:
             f"{n / np.median(w):8.0f} pts/s  {n / np.median(c):8.0f} pts/cpu-s  "
             f"x naive {np.median(ratio):5.2f} [{ratio.min():.2f}-{ratio.max():.2f}]{extra}  "
             f"rms err {res['errors'][name]:.4f} px  load {min(load):.1f}-{max(load):.1f}")
+    if res.get("kernels_first_used_while_timed"):
+        lines.append(f"  warning: {res['kernels_first_used_while_timed']} kernels were loaded or "
+                     "compiled during the timed repeats; their times include that")
     for kind in ("correlate", "sequence"):
         if f"{kind} t1" in med and f"{kind} t2" in med:
             lines.append(f"  thread scaling 1 -> 2 ({kind}): "

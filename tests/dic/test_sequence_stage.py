@@ -62,7 +62,7 @@ def _ingest_file(frames, tmp_path):
     ing = xr.Dataset({"frame_path": ("frame", np.array(paths, dtype=object)),
                       "frame_time_s": ("frame", np.arange(float(len(paths))), {"units": "s"}),
                       "frame_sha256": ("frame", np.array(["x"] * len(paths), dtype=object))},
-                     attrs={"roi_px_json": json.dumps({"x_min_px": 20, "x_max_px": 200,
+                     attrs={"ingest_status": "ok", "roi_px_json": json.dumps({"x_min_px": 20, "x_max_px": 200,
                                                        "y_min_px": 20, "y_max_px": 130}),
                             "pixel_size_mm": 0.051, "origin_x_px": 110.0, "origin_y_px": 75.0})
     ing_nc = tmp_path / "ingest.nc"

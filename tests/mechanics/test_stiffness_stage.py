@@ -19,7 +19,7 @@ def write_inputs(tmp_path, name, law, vacuum_kPa, seed, n_frames=40):
         {"time_s": ("sample", t, {"units": "s", "long_name": "time"}),
          "displacement_mm": ("sample", d, {"units": "mm", "long_name": "crosshead"}),
          "load_N": ("sample", p, {"units": "N", "long_name": "load"})},
-        attrs=dict(test_id=name, vacuum_kPa=vacuum_kPa, support_span_mm=L, load_span_mm=LS))
+        attrs=dict(ingest_status="ok", test_id=name, vacuum_kPa=vacuum_kPa, support_span_mm=L, load_span_mm=LS))
     ing_nc = tmp_path / f"ingest_{name}.nc"
     ing.to_netcdf(ing_nc, engine="h5netcdf")
     # DIC frames at uniform times over loading, hold and unloading

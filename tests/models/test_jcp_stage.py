@@ -18,7 +18,7 @@ def _ingest(path, vacuum_kPa):
     d = np.linspace(0, 60.0, 30)
     ds = xr.Dataset({"displacement_mm": ("sample", d, {"units": "mm"}),
                      "load_N": ("sample", 0.5 * d, {"units": "N"})})
-    ds.attrs.update(test_id="T-J", vacuum_kPa=vacuum_kPa, width_mm=120.0, height_mm=40.0,
+    ds.attrs.update(ingest_status="ok", test_id="T-J", vacuum_kPa=vacuum_kPa, width_mm=120.0, height_mm=40.0,
                     length_mm=580.0, support_span_mm=480.0, load_span_mm=240.0)
     ds.to_netcdf(path, engine="h5netcdf")
     return path

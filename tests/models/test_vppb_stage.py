@@ -18,7 +18,7 @@ def _ingest(path, vacuum_kPa=91.0, d_max=90.0, load_span_mm=240.0):
     ds = xr.Dataset({"displacement_mm": ("sample", d, {"units": "mm"}),
                      "load_N": ("sample", 0.5 * d, {"units": "N"}),
                      "time_s": ("sample", d * 6.0, {"units": "s"})})
-    ds.attrs.update(test_id="T-01", vacuum_kPa=vacuum_kPa, width_mm=120.0, height_mm=40.0,
+    ds.attrs.update(ingest_status="ok", test_id="T-01", vacuum_kPa=vacuum_kPa, width_mm=120.0, height_mm=40.0,
                     length_mm=580.0, support_span_mm=480.0, load_span_mm=load_span_mm)
     ds.to_netcdf(path, engine="h5netcdf")
     return path

@@ -16,8 +16,8 @@ def _files(tmp_path, test, vacuum, stiff_factor):
     p = 40 * np.tanh(d / 25) * (vacuum / 91)
     ing = xr.Dataset({"displacement_mm": ("sample", d, {"units": "mm"}),
                       "load_N": ("sample", p, {"units": "N"})},
-                     attrs={"test_id": test, "vacuum_kPa": vacuum, "support_span_mm": 480.0,
-                            "load_span_mm": 240.0})
+                     attrs={"ingest_status": "ok", "test_id": test, "vacuum_kPa": vacuum,
+                            "support_span_mm": 480.0, "load_span_mm": 240.0})
     dm = np.linspace(0, 90, 200)
     pm = 40 * np.tanh(dm / 25) * (vacuum / 91)
     mod = xr.Dataset({"displacement_mm": ("point", dm, {"units": "mm"}),

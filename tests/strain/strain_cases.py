@@ -68,7 +68,7 @@ def ingest_dataset(n_frames, *, p, ox, oy, height_mm=40.0, manifest=None, test_f
         "frame_time_s": ("frame", t, {"units": "s"}),
         "frame_load_N": ("frame", 5.0 * t, {"units": "N"}),
         "frame_displacement_mm": ("frame", 2.0 * t, {"units": "mm"})})
-    ds.attrs.update({"test_id": "beam-test", "test_folder": test_folder,
+    ds.attrs.update({"ingest_status": "ok", "test_id": "beam-test", "test_folder": test_folder,
                      "manifest_json": json.dumps(manifest or {}), "height_mm": height_mm,
                      "width_mm": 120.0, "length_mm": 580.0, "support_span_mm": 480.0,
                      "load_span_mm": 240.0, "pixel_size_mm": p, "origin_x_px": ox,

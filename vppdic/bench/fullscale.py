@@ -229,9 +229,11 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, {mem:.0f} GiB, Python {platform.python_version()}"
 
 
-def load_config(path: Path) -> dict[str, Any]:
-    config = yaml.safe_load(path.read_text()) or {}
-    return dict(config)
+def load_config(path: str | None) -> dict[str, Any]:
+    """The workflow config the stages run with (:func:`vppdic.io.config_file.read_config_file`)."""
+    from vppdic.io.config_file import read_config_file
+
+    return dict(read_config_file(path))
 
 
 def truncated_scene(scene_path: Path, out_root: Path, n_frames: int) -> Path:
@@ -327,7 +329,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--frames", type=int, nargs="+", default=[135, 270, 540],
                     help="frame counts to run (first N frames of the scene) [frames]")
     ap.add_argument("--scene", default=str(resources.scene_path(SCENE)), help="scene YAML")
-    ap.add_argument("--config", default="workflow/config/config.yaml", help="workflow config")
+    ap.add_argument("--config", default=None,
+                    help="workflow config [workflow/config/config.yaml if it exists here, else "
+                         "the built-in defaults]")
     ap.add_argument("--out", default="results/bench/fullscale", help="output folder")
     ap.add_argument("--threads", type=int, default=min(2, os.cpu_count() or 1),
                     help="threads for DIC and rendering [CPUs]")
@@ -349,7 +353,7 @@ def main(argv: list[str] | None = None) -> int:
         raise ValueError("--frames: give positive frame counts, e.g. --frames 135 270 540")
     out_root = Path(args.out)
     out_root.mkdir(parents=True, exist_ok=True)
-    config = load_config(Path(args.config))
+    config = load_config(args.config)
     print(f"fullscale benchmark on {machine()}")
     scene = Path(args.scene)
     if args.test_dir:

@@ -1,18 +1,14 @@
 """``vppdic models INGEST_NC OUT_NC``: VPPB and JC-p curves of one test (models stage)."""
 from __future__ import annotations
 
-import yaml
-
 from vppdic.config import ModelsConfig
+from vppdic.io.config_file import DEFAULT_CONFIG, read_config_file
 
 
 def _run(args) -> int:
     from vppdic.stages.models import run_models
 
-    section = {}
-    if args.config:
-        with open(args.config, encoding="utf-8") as fh:
-            section = (yaml.safe_load(fh) or {}).get("models", {})
+    section = read_config_file(args.config).get("models") or {}
     run_models(args.ingest_nc, args.out_nc, config=ModelsConfig.from_mapping(section),
                cards_dir=args.cards_dir)
     return 0
@@ -22,8 +18,9 @@ def register(sub) -> None:
     p = sub.add_parser("models", help="VPPB and JC-p load-displacement curves of one test")
     p.add_argument("ingest_nc", help="results/ingest/<test>.nc")
     p.add_argument("out_nc", help="output, e.g. results/models/<test>.nc")
-    p.add_argument("--config", default="workflow/config/config.yaml",
-                   help="workflow config whose 'models' section is used ('' = defaults)")
+    p.add_argument("--config", default=None,
+                   help=f"workflow config whose 'models' section is used [{DEFAULT_CONFIG} if "
+                        f"it exists here, else the built-in defaults; '' = the defaults]")
     p.add_argument("--cards-dir", default=None,
                    help="folder with vppb.yaml, beams.yaml and jcp.yaml (default: the cards "
                         "shipped in vppdic/cards)")

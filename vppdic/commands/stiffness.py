@@ -1,18 +1,14 @@
 """``vppdic stiffness INGEST_NC PROFILES_NC OUT_NC``: EI_i, EI_p of one test (stiffness stage)."""
 from __future__ import annotations
 
-import yaml
-
 from vppdic.config import StiffnessConfig
+from vppdic.io.config_file import DEFAULT_CONFIG, read_config_file
 
 
 def _run(args) -> int:
     from vppdic.stages.stiffness import run_stiffness
 
-    section = {}
-    if args.config:
-        with open(args.config, encoding="utf-8") as fh:
-            section = (yaml.safe_load(fh) or {}).get("stiffness", {})
+    section = read_config_file(args.config).get("stiffness") or {}
     run_stiffness(args.ingest_nc, args.profiles_nc or None, args.out_nc,
                   config=StiffnessConfig.from_mapping(section))
     return 0
@@ -24,6 +20,7 @@ def register(sub) -> None:
     p.add_argument("ingest_nc", help="results/ingest/<test>.nc")
     p.add_argument("profiles_nc", help="results/profiles/<test>.nc ('' = none: M-kappa EI NaN)")
     p.add_argument("out_nc", help="output, e.g. results/stiffness/<test>.nc")
-    p.add_argument("--config", default="workflow/config/config.yaml",
-                   help="workflow config whose 'stiffness' section is used ('' = defaults)")
+    p.add_argument("--config", default=None,
+                   help=f"workflow config whose 'stiffness' section is used [{DEFAULT_CONFIG} if "
+                        f"it exists here, else the built-in defaults; '' = the defaults]")
     p.set_defaults(func=_run)

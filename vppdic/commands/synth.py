@@ -12,6 +12,11 @@ def _run(args) -> int:
     scene = Path(args.scene)
     if not scene.is_file() and scene.suffix == "" and resources.scene_path(args.scene).is_file():
         scene = resources.scene_path(args.scene)  # a shipped scene, by name
+    if not scene.is_file():
+        shipped = sorted(p.stem for p in Path(resources.scenes_dir()).glob("*.yaml"))
+        raise ValueError(f"{scene}: scene file not found; expected a scene YAML "
+                         f"(docs/design.md, 4.1) or the name of a shipped scene: "
+                         f"{', '.join(shipped)}")
     out = args.out or str(Path("results/synthetic") / scene.stem)
     path = render_scene(scene, out, threads=args.threads)
     print(path)

@@ -21,6 +21,7 @@ import xarray as xr
 
 from vppdic.compare.fields import frame_stats, interpolate_onto
 from vppdic.io import davis, sha256_file, write_dataset
+from vppdic.io.stage_files import open_stage_file
 from vppdic.status import Status
 
 log = logging.getLogger(__name__)
@@ -105,9 +106,9 @@ def _vector_spec(ingest: xr.Dataset, source: str | Path) -> tuple[Path, dict[str
 def run_compare(dic_nc: str | Path, ingest_nc: str | Path, out_nc: str | Path, *,
                 figure: str | Path | None = None) -> Path:
     """Compare one test's DIC result with its DaVis vector fields; write ``out_nc`` (+ PNG)."""
-    with xr.open_dataset(ingest_nc, engine="h5netcdf") as ing:
+    with open_stage_file(ingest_nc, "ingest") as ing:
         ing = ing.load()
-    with xr.open_dataset(dic_nc, engine="h5netcdf") as dic:
+    with open_stage_file(dic_nc, "dic") as dic:
         dic = dic.load()
     test_dir, spec = _vector_spec(ing, ingest_nc)
     files = davis.vector_files(test_dir, spec)

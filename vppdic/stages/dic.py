@@ -37,14 +37,13 @@ def run_dic(ingest_nc: str | Path, out_nc: str | Path, *, config: DicConfig,
     runs alike, and chunks (``config.frames_per_chunk``, a multiple of it) start at restarts,
     so chunks reproduce the unchunked result exactly. Frames are written in blocks of
     8 as they are correlated (memory flat in frames)."""
-    import xarray as xr
-
     from vppdic.dic.sequence import SequenceRun
     from vppdic.io import sha256_file
     from vppdic.io.images import read_frame
     from vppdic.io.provenance import atomic_path, provenance_attrs
+    from vppdic.io.stage_files import open_stage_file
 
-    with xr.open_dataset(ingest_nc, engine="h5netcdf") as ing:
+    with open_stage_file(ingest_nc, "ingest") as ing:
         ing = ing.load()
     for name in ("frame_path",):
         if name not in ing:

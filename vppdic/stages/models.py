@@ -33,6 +33,7 @@ import xarray as xr
 from vppdic import resources
 from vppdic.config import ModelsConfig
 from vppdic.io import write_dataset
+from vppdic.io.stage_files import open_stage_file
 from vppdic.models import cards, jcp, vppb
 
 log = logging.getLogger(__name__)
@@ -187,10 +188,7 @@ def _curve_end_warning(d, load, solver: str) -> str:
 
 def run_models(ingest_nc, out_nc, *, config: ModelsConfig, cards_dir=None) -> Path:
     """Write ``out_nc`` with the VPPB and JC-p curves of the test in ``ingest_nc``."""
-    if not Path(ingest_nc).is_file():
-        raise ValueError(f"ingest file {ingest_nc} not found; run the ingest stage first "
-                         f"(snakemake results/ingest/<test>.nc)")
-    with xr.open_dataset(ingest_nc, engine="h5netcdf") as ingest:
+    with open_stage_file(ingest_nc, "ingest") as ingest:
         t = _test_inputs(ingest, ingest_nc)
     ds = model_curves(t, config, cards_dir)
     card_files = [Path(cards_dir or resources.cards_dir()) / n for n in ("vppb.yaml", "beams.yaml", "jcp.yaml")]

@@ -26,6 +26,7 @@ import xarray as xr
 
 from vppdic.config import StiffnessConfig
 from vppdic.io import write_dataset
+from vppdic.io.stage_files import open_stage_file
 from vppdic.mechanics import fit_flexural_stiffness, fit_moment_curvature
 from vppdic.mechanics.loadlog import detect_signs
 from vppdic.mechanics.stiffness import StiffnessResult
@@ -87,7 +88,7 @@ def _nan_result(status: Status, reason: str) -> StiffnessResult:
 
 def run_stiffness(ingest_nc, profiles_nc, out_nc, *, config: StiffnessConfig) -> Path:
     """Fit EI_i / EI_p of one test from both sources and write ``out_nc``."""
-    with xr.open_dataset(ingest_nc, engine="h5netcdf") as ds:
+    with open_stage_file(ingest_nc, "ingest") as ds:
         ing = ds.load()
     need = [k for k in ("test_id", "vacuum_kPa", "support_span_mm", "load_span_mm") if k not in ing.attrs]
     if need or "displacement_mm" not in ing or "load_N" not in ing:
@@ -103,7 +104,7 @@ def run_stiffness(ingest_nc, profiles_nc, out_nc, *, config: StiffnessConfig) ->
     sd, sp = detect_signs(d[ok], p[ok]) if ok.sum() else (1.0, 1.0)
     inputs = [ingest_nc]
     if profiles_nc is not None and Path(profiles_nc).is_file():
-        with xr.open_dataset(profiles_nc, engine="h5netcdf") as ds:
+        with open_stage_file(profiles_nc, "profiles") as ds:
             prof = ds.load()
         m = np.asarray(prof["moment_Nmm"].values, float)
         k = np.asarray(prof["curvature_per_mm"].values, float)
@@ -150,7 +151,7 @@ def table_ii(stiffness_files: Iterable) -> pd.DataFrame:
     """
     rows = []
     for f in stiffness_files:
-        with xr.open_dataset(f, engine="h5netcdf") as ds:
+        with open_stage_file(f, "stiffness") as ds:
             row = {"test_id": str(ds.attrs["test_id"]),
                    "vacuum_kPa": round(float(ds.attrs["vacuum_kPa"]), 1)}
             for src in _SOURCES:

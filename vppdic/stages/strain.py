@@ -21,6 +21,7 @@ from vppdic.config import StrainConfig
 from vppdic.io import write_dataset
 from vppdic.io.framestream import write_frame_blocks
 from vppdic.io.provenance import atomic_path, provenance_attrs
+from vppdic.io.stage_files import open_stage_file
 from vppdic.mechanics.fourpoint import moment_constant_region, shear_span_mm
 from vppdic.status import Status, flag_attrs
 from vppdic.strain import profiles as pr
@@ -83,12 +84,12 @@ def run_strain(dic_nc, out_nc, *, config: StrainConfig, ingest_nc=None,
     face = None
     inputs = [dic_nc]
     if ingest_nc is not None and config.mask_edge_subsets:
-        with xr.open_dataset(ingest_nc, engine="h5netcdf") as g:
+        with open_stage_file(ingest_nc, "ingest") as g:
             a = dict(g.attrs)
         face = dict(height_mm=float(a["height_mm"]), pixel_size_mm=float(a["pixel_size_mm"]),
                     origin_y_px=float(a["origin_y_px"]))
         inputs.append(ingest_nc)
-    with xr.open_dataset(dic_nc, engine="h5netcdf") as src:
+    with open_stage_file(dic_nc, "dic") as src:
         src = _as_sequence(src)
         n = src.sizes["frame"]
         log.info("strain of %s: %s points x %d frames", dic_nc, src.sizes["y"] * src.sizes["x"], n)
@@ -320,7 +321,7 @@ def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
     Figures (when ``figures_dir`` is given): ``<test_id>_strain_maps.png`` and
     ``<test_id>_profiles.png``; ``test_id`` defaults to the ingest file's ``test_id``.
     """
-    with xr.open_dataset(ingest_nc, engine="h5netcdf") as g:
+    with open_stage_file(ingest_nc, "ingest") as g:
         ingest = g.load()
     a = ingest.attrs
     manifest = json.loads(a.get("manifest_json", "{}"))
@@ -328,8 +329,8 @@ def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
     conv = dict(pixel_size_mm=float(a["pixel_size_mm"]), origin_x_px=float(a["origin_x_px"]),
                 origin_y_px=float(a["origin_y_px"]))
     lines = _gauge_lines(manifest, height)
-    with xr.open_dataset(strain_nc, engine="h5netcdf") as s_file, \
-            xr.open_dataset(dic_nc, engine="h5netcdf") as d_file:
+    with open_stage_file(strain_nc, "strain") as s_file, \
+            open_stage_file(dic_nc, "dic") as d_file:
         strain, dic = _as_sequence(s_file), _as_sequence(d_file)
         clipped = _clip_lines_lazy(lines, dic, conv)
         keep_s = [k for k in ("exx", "eyy", "exy", "valid", "status", "centroid_dy") if k in strain]

@@ -1,0 +1,113 @@
+"""Stage inputs and config files handed to a command: a wrong one is named, with what was
+expected, before anything is computed or written."""
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from vppdic.cli import main
+from vppdic.config import load_sections
+from vppdic.io.config_file import DEFAULT_CONFIG, read_config_file
+from vppdic.io.stage_files import KINDS, open_stage_file
+
+
+def _write(path, variables=(), attrs=None):
+    ds = xr.Dataset({v: ("i", np.zeros(3)) for v in variables}, attrs=attrs or {})
+    ds.to_netcdf(path, engine="h5netcdf")
+    return path
+
+
+def test_a_file_of_its_kind_opens_and_any_other_is_named(tmp_path):
+    ingest = _write(tmp_path / "ingest.nc", ["load_N"], {"ingest_status": "ok", "test_id": "t1"})
+    dic = _write(tmp_path / "dic.nc", ["u", "v", "status"])
+    garbage = tmp_path / "garbage.nc"
+    garbage.write_bytes(b"not an HDF5 file\n" * 10)
+    with open_stage_file(ingest, "ingest") as ds:
+        assert ds.attrs["test_id"] == "t1"
+    with open_stage_file(dic, "dic") as ds:
+        assert set(ds.data_vars) == {"u", "v", "status"}
+    with pytest.raises(ValueError, match=r"dic\.nc: not an ingest result file \(no attribute "
+                                         r"'ingest_status'\); give the file "
+                                         r"made by vppdic ingest"):
+        open_stage_file(dic, "ingest")
+    with pytest.raises(ValueError, match=r"ingest\.nc: not a dic result file \(no variable 'u', "
+                                         r"variable 'v', variable 'status'\)"):
+        open_stage_file(ingest, "dic")
+    with pytest.raises(ValueError, match=r"garbage\.nc: not a readable netCDF-4 file .*expected "
+                                         r"the strain result file, made by vppdic strain"):
+        open_stage_file(garbage, "strain")
+    with pytest.raises(ValueError, match=r"missing\.nc: not found; expected the models result"):
+        open_stage_file(tmp_path / "missing.nc", "models")
+    with pytest.raises(ValueError, match=r": is a folder; expected the profiles result"):
+        open_stage_file(tmp_path, "profiles")
+
+
+def test_a_failed_ingest_stub_is_still_an_ingest_file(tmp_path):
+    stub = _write(tmp_path / "stub.nc", attrs={"ingest_status": "failed", "test_id": "t2",
+                                                "ingest_error": "no load log"})
+    with open_stage_file(stub, "ingest") as ds:
+        assert ds.attrs["ingest_status"] == "failed"
+
+
+def test_every_kind_names_the_command_that_makes_it():
+    for kind, spec in KINDS.items():
+        assert spec.made_by.startswith(f"vppdic {kind} ")
+        assert f"results/{kind}/<test>.nc" in spec.made_by
+        assert spec.attrs or spec.variables
+
+
+def test_the_default_config_is_used_where_it_exists_and_the_defaults_elsewhere(tmp_path,
+                                                                              monkeypatch, caplog):
+    monkeypatch.chdir(tmp_path)
+    with caplog.at_level("WARNING"):
+        assert read_config_file(None) == {}
+    assert "built-in defaults" in caplog.text and DEFAULT_CONFIG in caplog.text
+    cfg = tmp_path / DEFAULT_CONFIG
+    cfg.parent.mkdir(parents=True)
+    cfg.write_text("models:\n  jcp_solver: fe\n")
+    assert read_config_file(None) == {"models": {"jcp_solver": "fe"}}
+    assert read_config_file("") == {}
+    (tmp_path / "empty.yaml").write_text("# nothing but a comment\n")
+    assert read_config_file(tmp_path / "empty.yaml") == {}
+
+
+@pytest.mark.parametrize("text, message", [
+    (None, r"nope\.yaml: config file not found; expected a workflow config YAML"),
+    ("- dic\n- models\n", r"c\.yaml: top level is a list; expected a mapping of sections"),
+    ("dic: [\n", r"c\.yaml: line 2: not valid YAML \("),
+    (b"dic:\n  subset_px: 25\n\xff\xfe", r"c\.yaml: not UTF-8 text"),
+])
+def test_a_bad_config_file_is_named(tmp_path, text, message):
+    path = tmp_path / ("nope.yaml" if text is None else "c.yaml")
+    if isinstance(text, bytes):
+        path.write_bytes(text)
+    elif text is not None:
+        path.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        read_config_file(path)
+
+
+def test_commands_run_outside_a_checkout_and_name_a_wrong_input(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)  # no workflow/config/config.yaml here
+    assert main(["config"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out == {k: v.to_dict() for k, v in load_sections({}).items()}
+    assert out["dic"]["subset_px"] == 25 and out["dic"]["step_px"] == 8
+
+    dic = _write(tmp_path / "dic.nc", ["u", "v", "status"])
+    for argv, message in [
+        (["models", "missing.nc", "m.nc"], "missing.nc: not found; expected the ingest result"),
+        (["models", str(dic), "m.nc", "--config", "nope.yaml"], "nope.yaml: config file not found"),
+        (["stiffness", str(dic), "", "s.nc"], "dic.nc: not an ingest result file"),
+        (["strain", "missing.nc", "s.nc"], "missing.nc: not found; expected the dic result"),
+        (["dic", str(dic), "d.nc"], "dic.nc: not an ingest result file"),
+        (["synth", "no-such-scene"], "no-such-scene: scene file not found; expected a scene "
+                                     "YAML (docs/design.md, 4.1) or the name of a shipped scene: "
+                                     "demo-S50-23kPa"),
+    ]:
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert message in err, (argv, err)
+        assert "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["dic.nc"]  # nothing written

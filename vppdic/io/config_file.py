@@ -1,0 +1,59 @@
+"""Reading a workflow config file for the commands that take ``--config``.
+
+The workflow config (``workflow/config/config.yaml`` in a project checkout) holds only the
+overrides of a run: every default lives with its option declaration (:mod:`vppdic.config`).
+So a command run outside a checkout, where that default path does not exist, runs with the
+built-in defaults (and says so), while a config file named explicitly must exist and parse.
+"""
+from __future__ import annotations
+
+import logging
+import os
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+#: where a command looks for the workflow config when none is given (relative to the cwd)
+DEFAULT_CONFIG = "workflow/config/config.yaml"
+
+log = logging.getLogger(__name__)
+
+
+def read_config_file(path: str | os.PathLike | None) -> dict[str, Any]:
+    """The mapping of a workflow config file (section -> options).
+
+    ``None``: :data:`DEFAULT_CONFIG` if it exists in the working directory, else ``{}`` (the
+    built-in defaults) with a warning; ``""``: ``{}``; any other path must be a readable YAML
+    mapping, else ``ValueError`` naming the file and what was expected.
+    """
+    if path is None:
+        if not Path(DEFAULT_CONFIG).is_file():
+            log.warning("no %s under %s: using the built-in defaults (give --config PATH to "
+                        "use a workflow config)", DEFAULT_CONFIG, Path.cwd())
+            return {}
+        path = DEFAULT_CONFIG
+    if str(path) == "":
+        return {}
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"{p}: config file {'is a folder' if p.is_dir() else 'not found'}; "
+                         f"expected a workflow config YAML (e.g. {DEFAULT_CONFIG} of the "
+                         f"project), or '' for the built-in defaults")
+    try:
+        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{p}: not UTF-8 text ({exc.reason} at byte {exc.start}); expected a "
+                         f"workflow config YAML") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}: " if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ValueError(f"{p}: {where}not valid YAML ({problem}); expected 'section:' "
+                         f"mappings of options (vppdic config --schema)") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{p}: top level is a {type(data).__name__}; expected a mapping of "
+                         f"sections (dic:, strain:, models:, ...)")
+    return data

@@ -111,3 +111,23 @@ def test_commands_run_outside_a_checkout_and_name_a_wrong_input(tmp_path, monkey
         assert message in err, (argv, err)
         assert "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dic.nc"]  # nothing written
+
+
+@pytest.mark.parametrize("command, section", [
+    (["dic", "i.nc", "d.nc"], "dic"), (["strain", "d.nc", "s.nc"], "strain"),
+    (["ingest", "raw/t", "i.nc"], "ingest"), (["models", "i.nc", "m.nc"], "models"),
+    (["stiffness", "i.nc", "", "s.nc"], "stiffness"), (["report", "t1"], "report"),
+])
+def test_every_command_reads_its_section_of_the_checkout_config(tmp_path, monkeypatch, capsys,
+                                                                 command, section):
+    monkeypatch.chdir(tmp_path)
+    cfg = tmp_path / DEFAULT_CONFIG
+    cfg.parent.mkdir(parents=True)
+    cfg.write_text(f"{section}:\n  no_such_option: 1\n")
+    assert main(command) == 2
+    err = capsys.readouterr().err
+    assert f"config {section}: unknown key(s) no_such_option" in err, err
+    cfg.write_text(f"{section}: 3\n")
+    assert main(command) == 2
+    assert f"{DEFAULT_CONFIG}: section '{section}': found 3; expected a mapping" in \
+        capsys.readouterr().err

@@ -1,18 +1,14 @@
 """``vppdic dic INGEST.nc OUT.nc [--threads N] [--config YAML] [--frames A B]``."""
 from __future__ import annotations
 
-import yaml
-
 from vppdic.config import DicConfig
+from vppdic.io.config_file import config_help, config_section
 
 
 def _run(args) -> int:
     from vppdic.stages.dic import run_dic
 
-    cfg = {}
-    if args.config:
-        with open(args.config, encoding="utf-8") as fh:
-            cfg = dict((yaml.safe_load(fh) or {}).get("dic") or {})
+    cfg = config_section(args.config, "dic")
     frames = tuple(args.frames) if args.frames else None
     print(run_dic(args.ingest_nc, args.out_nc, config=DicConfig.from_mapping(cfg),
                   threads=args.threads, frames=frames))
@@ -24,7 +20,7 @@ def register(sub) -> None:
     p.add_argument("ingest_nc", metavar="INGEST.nc", help="results/ingest/<test>.nc")
     p.add_argument("out_nc", metavar="OUT.nc", help="output DIC netCDF (written atomically)")
     p.add_argument("--threads", type=int, default=None, help="threads (numba + OpenCV)")
-    p.add_argument("--config", default=None, help="workflow config YAML (its dic section)")
+    p.add_argument("--config", default=None, help=config_help("dic"))
     p.add_argument("--frames", type=int, nargs=2, metavar=("START", "STOP"), default=None,
                    help="only frames START..STOP-1 (chunk of a test)")
     p.set_defaults(func=_run)

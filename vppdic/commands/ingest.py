@@ -1,18 +1,14 @@
 """``vppdic ingest TEST_DIR OUT.nc``: validate and synchronise one raw-layout test folder."""
 from __future__ import annotations
 
-import yaml
-
 from vppdic.config import IngestConfig
+from vppdic.io.config_file import config_help, config_section
 
 
 def _run(args) -> int:
     from vppdic.stages.ingest import ingest_test
 
-    cfg = {}
-    if args.config:
-        with open(args.config, encoding="utf-8") as fh:
-            cfg = (yaml.safe_load(fh) or {}).get("ingest", {})
+    cfg = config_section(args.config, "ingest")
     import json
     import sys
     from pathlib import Path
@@ -33,6 +29,6 @@ def register(sub) -> None:
     p = sub.add_parser("ingest", help="validate a raw test folder and write its ingest .nc")
     p.add_argument("test_dir", metavar="TEST_DIR", help="raw-layout folder with manifest.yaml")
     p.add_argument("out_nc", metavar="OUT.nc", help="output netCDF (written atomically)")
-    p.add_argument("--config", default=None, help="workflow config YAML (its ingest section)")
+    p.add_argument("--config", default=None, help=config_help("ingest"))
     p.add_argument("--hash-workers", type=int, default=2, help="threads for sha256 [threads]")
     p.set_defaults(func=_run)

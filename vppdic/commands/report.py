@@ -1,18 +1,14 @@
 """``vppdic report``: Table VI report from per-test result files."""
 from __future__ import annotations
 
-import yaml
-
 from vppdic.config import ReportConfig
+from vppdic.io.config_file import config_help, config_section
 
 
 def _run(args) -> int:
     from vppdic.stages.report import run_report
 
-    cfg = {}
-    if args.config:
-        with open(args.config, encoding="utf-8") as fh:
-            cfg = (yaml.safe_load(fh) or {}).get("report", {})
+    cfg = config_section(args.config, "report")
     tests = args.tests
     run_report([f"{args.results}/ingest/{t}.nc" for t in tests],
                [f"{args.results}/models/{t}.nc" for t in tests],
@@ -32,5 +28,5 @@ def register(sub) -> None:
     p.add_argument("--figures", default="results/figures", help="figures folder")
     p.add_argument("--cards", default=None,
                    help="model parameter cards folder (default: the cards shipped in vppdic/cards)")
-    p.add_argument("--config", default=None, help="workflow config YAML (its report section)")
+    p.add_argument("--config", default=None, help=config_help("report"))
     p.set_defaults(func=_run)

@@ -2,15 +2,15 @@
 from __future__ import annotations
 
 from vppdic.config import StiffnessConfig
-from vppdic.io.config_file import DEFAULT_CONFIG, read_config_file
+from vppdic.io.config_file import config_help, config_section
 
 
 def _run(args) -> int:
     from vppdic.stages.stiffness import run_stiffness
 
-    section = read_config_file(args.config).get("stiffness") or {}
-    run_stiffness(args.ingest_nc, args.profiles_nc or None, args.out_nc,
-                  config=StiffnessConfig.from_mapping(section))
+    section = config_section(args.config, "stiffness")
+    print(run_stiffness(args.ingest_nc, args.profiles_nc or None, args.out_nc,
+                        config=StiffnessConfig.from_mapping(section)))
     return 0
 
 
@@ -20,7 +20,5 @@ def register(sub) -> None:
     p.add_argument("ingest_nc", help="results/ingest/<test>.nc")
     p.add_argument("profiles_nc", help="results/profiles/<test>.nc ('' = none: M-kappa EI NaN)")
     p.add_argument("out_nc", help="output, e.g. results/stiffness/<test>.nc")
-    p.add_argument("--config", default=None,
-                   help=f"workflow config whose 'stiffness' section is used [{DEFAULT_CONFIG} if "
-                        f"it exists here, else the built-in defaults; '' = the defaults]")
+    p.add_argument("--config", default=None, help=config_help("stiffness"))
     p.set_defaults(func=_run)

@@ -1,16 +1,12 @@
 """``vppdic strain DIC.nc OUT.nc`` and ``vppdic profiles STRAIN.nc DIC.nc INGEST.nc OUT.nc``."""
 from __future__ import annotations
 
-import yaml
-
 from vppdic.config import StrainConfig
+from vppdic.io.config_file import config_help, config_section
 
 
 def _config(args) -> StrainConfig:
-    cfg = {}
-    if args.config:
-        with open(args.config, encoding="utf-8") as fh:
-            cfg = dict((yaml.safe_load(fh) or {}).get("strain") or {})
+    cfg = config_section(args.config, "strain")
     if getattr(args, "window", None):
         cfg["window_points"] = args.window
     if getattr(args, "measure", None):
@@ -40,7 +36,7 @@ def register(sub) -> None:
                                       "affine fits")
     p.add_argument("dic_nc", metavar="DIC.nc", help="results/dic/<test>.nc")
     p.add_argument("out_nc", metavar="OUT.nc", help="output strain netCDF (written atomically)")
-    p.add_argument("--config", default=None, help="workflow config YAML (its strain section)")
+    p.add_argument("--config", default=None, help=config_help("strain"))
     p.add_argument("--window", type=int, default=0, help="fit window, points per side (odd)")
     p.add_argument("--measure", choices=["small", "green-lagrange"], default=None)
     p.add_argument("--ingest", default=None, help="results/ingest/<test>.nc: mask DIC points "
@@ -53,7 +49,7 @@ def register(sub) -> None:
     q.add_argument("dic_nc", metavar="DIC.nc", help="results/dic/<test>.nc")
     q.add_argument("ingest_nc", metavar="INGEST.nc", help="results/ingest/<test>.nc")
     q.add_argument("out_nc", metavar="OUT.nc", help="output profiles netCDF")
-    q.add_argument("--config", default=None, help="workflow config YAML (its strain section)")
+    q.add_argument("--config", default=None, help=config_help("strain"))
     q.add_argument("--band-mm", type=float, default=0.0, help="midspan band width [mm]")
     q.add_argument("--figures-dir", default=None, help="write the strain-map/profile PNGs here")
     q.set_defaults(func=_run_profiles)

@@ -57,3 +57,22 @@ def read_config_file(path: str | os.PathLike | None) -> dict[str, Any]:
         raise ValueError(f"{p}: top level is a {type(data).__name__}; expected a mapping of "
                          f"sections (dic:, strain:, models:, ...)")
     return data
+
+
+def config_section(path: str | os.PathLike | None, name: str) -> dict[str, Any]:
+    """The options of section ``name`` of the config :func:`read_config_file` reads (``{}``
+    if the section is absent or empty); a section that is not a mapping is a ``ValueError``."""
+    section = read_config_file(path).get(name)
+    if section is None:
+        return {}
+    if not isinstance(section, dict):
+        where = DEFAULT_CONFIG if path is None else path
+        raise ValueError(f"{where}: section {name!r}: found {section!r}; expected a mapping of "
+                         f"its options ('{name}:' followed by indented 'option: value' lines)")
+    return dict(section)
+
+
+def config_help(section: str) -> str:
+    """The ``--config`` help text of a command that uses section ``section``."""
+    return (f"workflow config YAML whose '{section}' section is used [{DEFAULT_CONFIG} if it "
+            f"exists here, else the built-in defaults; '' = the defaults]")

@@ -131,3 +131,52 @@ def test_every_command_reads_its_section_of_the_checkout_config(tmp_path, monkey
     assert main(command) == 2
     assert f"{DEFAULT_CONFIG}: section '{section}': found 3; expected a mapping" in \
         capsys.readouterr().err
+
+
+def test_outputs_that_would_replace_an_input_a_folder_or_raw_data_are_refused(tmp_path):
+    from vppdic.io.stage_files import check_output_path
+
+    raw_test = tmp_path / "raw" / "campaign" / "T-01"
+    raw_test.mkdir(parents=True)
+    ingest = _write(tmp_path / "ingest.nc", ["load_N"], {"ingest_status": "ok", "test_id": "t"})
+    assert check_output_path(tmp_path / "results" / "m.nc", [ingest]) == tmp_path / "results" / "m.nc"
+    with pytest.raises(ValueError, match=r"ingest\.nc: is also an input of this stage"):
+        check_output_path(tmp_path / "sub" / ".." / "ingest.nc", [ingest])
+    with pytest.raises(ValueError, match=r"results: is a folder; expected the path of the output"):
+        (tmp_path / "results").mkdir()
+        check_output_path(tmp_path / "results", [ingest])
+    with pytest.raises(ValueError, match=r"lies inside the raw test folder .*T-01; nothing under "
+                                         r"raw data is written"):
+        check_output_path(raw_test / "out.nc", raw_folder=raw_test)
+    with pytest.raises(ValueError, match=r"lies inside the raw data folder .*raw; nothing"):
+        check_output_path(tmp_path / "raw" / "campaign" / "T-01.nc", raw_folder=raw_test)
+    check_output_path(tmp_path / "results" / "ingest" / "T-01.nc", raw_folder=raw_test)
+
+
+def test_stage_commands_refuse_a_bad_output_before_any_work(tmp_path, monkeypatch, capsys):
+    from vppdic.testing.raw_folder import write_example_folder
+
+    monkeypatch.chdir(tmp_path)
+    folder = write_example_folder(tmp_path / "raw" / "demo" / "S50-91kPa-01")
+    before = sorted(p.relative_to(folder) for p in folder.rglob("*"))
+    ingest = tmp_path / "results" / "ingest" / f"{folder.name}.nc"
+    for argv, message in [
+        (["ingest", str(folder), str(folder / "out.nc")], "lies inside the raw test folder"),
+        (["ingest", str(folder), str(folder.parent / "out.nc")], "lies inside the raw data folder"),
+    ]:
+        assert main(argv) == 2, argv
+        assert message in capsys.readouterr().err
+    assert sorted(p.relative_to(folder) for p in folder.rglob("*")) == before  # raw untouched
+    assert main(["ingest", str(folder), str(ingest)]) == 0
+    capsys.readouterr()
+    for argv, message in [
+        (["models", str(ingest), str(ingest)], "is also an input of this stage"),
+        (["models", str(ingest), str(tmp_path / "results")], "results: is a folder"),
+        (["stiffness", str(ingest), str(tmp_path / "no-profiles.nc"), "s.nc"],
+         "no-profiles.nc: not found; expected the profiles result file"),
+    ]:
+        assert main(argv) == 2, argv
+        assert message in capsys.readouterr().err
+    with open_stage_file(ingest, "ingest") as ds:  # still the ingest file
+        assert ds.attrs["ingest_status"] == "ok"
+    assert not (tmp_path / "s.nc").exists()

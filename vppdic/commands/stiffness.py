@@ -6,9 +6,12 @@ from vppdic.io.config_file import config_help, config_section
 
 
 def _run(args) -> int:
+    from vppdic.io.stage_files import open_stage_file
     from vppdic.stages.stiffness import run_stiffness
 
     section = config_section(args.config, "stiffness")
+    if args.profiles_nc:  # the stage reads an absent file as "no DIC"; a named one must be there
+        open_stage_file(args.profiles_nc, "profiles").close()
     print(run_stiffness(args.ingest_nc, args.profiles_nc or None, args.out_nc,
                         config=StiffnessConfig.from_mapping(section)))
     return 0

@@ -71,6 +71,8 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     crash never leaves a half-written result that a later run would trust.
     """
     target = Path(path)
+    if target.is_dir():
+        raise ValueError(f"{target}: is a folder; expected the path of the output file")
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     os.close(fd)

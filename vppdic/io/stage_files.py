@@ -74,3 +74,32 @@ def open_stage_file(path: str | os.PathLike, kind: str):
 
 def _article(word: str) -> str:
     return "an" if word[:1] in "aeiou" else "a"
+
+
+def check_output_path(out: str | os.PathLike, inputs=(), raw_folder=None) -> Path:
+    """Refuse, before any work, an output path a stage must not write (``ValueError``).
+
+    Refused: an existing folder (the result is a file), any of the stage's own ``inputs``
+    (they would be replaced by the result), and for ingestion a path inside the raw test
+    folder ``raw_folder`` or inside a ``raw`` folder that holds it (nothing under ``raw/`` is
+    ever written). Returns ``out`` as a Path.
+    """
+    p = Path(out)
+    if p.is_dir():
+        raise ValueError(f"{p}: is a folder; expected the path of the output file (e.g. "
+                         f"{p / '<test>.nc'})")
+    target = p.resolve()
+    for src in inputs:
+        if src is not None and str(src) != "" and Path(src).resolve() == target:
+            raise ValueError(f"{p}: is also an input of this stage; give another output path "
+                             f"(the input would be replaced by the result)")
+    if raw_folder is not None:
+        folder = Path(raw_folder).resolve()
+        guarded = [folder] + [a for a in folder.parents if a.name == "raw"][:1]
+        for g in guarded:
+            if target.is_relative_to(g):
+                what = "the raw test folder" if g == folder else "the raw data folder"
+                raise ValueError(f"{p}: lies inside {what} {g}; nothing under raw data is "
+                                 f"written: give an output outside it (e.g. "
+                                 f"results/ingest/<test>.nc)")
+    return p

@@ -41,8 +41,9 @@ def run_dic(ingest_nc: str | Path, out_nc: str | Path, *, config: DicConfig,
     from vppdic.io import sha256_file
     from vppdic.io.images import read_frame
     from vppdic.io.provenance import atomic_path, provenance_attrs
-    from vppdic.io.stage_files import open_stage_file
+    from vppdic.io.stage_files import check_output_path, open_stage_file
 
+    check_output_path(out_nc, [ingest_nc])
     with open_stage_file(ingest_nc, "ingest") as ing:
         ing = ing.load()
     for name in ("frame_path",):

@@ -43,6 +43,7 @@ from vppdic.io.paths import check_files_inside, confined
 from vppdic.io import plausibility
 from vppdic.io.pressure import read_pressure_log
 from vppdic.io.provenance import write_dataset
+from vppdic.io.stage_files import check_output_path
 from vppdic.io.sync import (SyncError, frame_times_from_rate, frame_times_from_stamps,
                             interpolate_at_frames)
 from vppdic.io.tabular import LogFormatError, check_time, locate_table, parse_column
@@ -258,6 +259,7 @@ def ingest_test(test_dir: str | Path, out_nc: str | Path, *, config: IngestConfi
     ``hash_workers`` threads hash the image files (a runtime setting: it changes nothing in the
     result, so it is not part of ``config``). ``test_id``: when given (the workflow passes the
     folder name), the manifest's ``test_id`` must equal it."""
+    check_output_path(out_nc, raw_folder=test_dir)
     cfg = config or IngestConfig()
     test_dir = Path(test_dir)
     t0 = time.perf_counter()
@@ -367,6 +369,8 @@ def run_ingest(test_dir: str | Path, out_nc: str | Path, record_json: str | Path
     """
     test_dir = Path(test_dir)
     tid = test_id or test_dir.name
+    for out in (out_nc, record_json):  # a wrong output path is the caller's error, not the data's
+        check_output_path(out, raw_folder=test_dir)
     try:
         ingest_test(test_dir, out_nc, config=config, test_id=test_id, hash_workers=hash_workers)
     except (KeyboardInterrupt, MemoryError):

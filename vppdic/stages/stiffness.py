@@ -26,7 +26,7 @@ import xarray as xr
 
 from vppdic.config import StiffnessConfig
 from vppdic.io import write_dataset
-from vppdic.io.stage_files import open_stage_file
+from vppdic.io.stage_files import check_output_path, open_stage_file
 from vppdic.mechanics import fit_flexural_stiffness, fit_moment_curvature
 from vppdic.mechanics.loadlog import detect_signs
 from vppdic.mechanics.stiffness import StiffnessResult
@@ -88,6 +88,7 @@ def _nan_result(status: Status, reason: str) -> StiffnessResult:
 
 def run_stiffness(ingest_nc, profiles_nc, out_nc, *, config: StiffnessConfig) -> Path:
     """Fit EI_i / EI_p of one test from both sources and write ``out_nc``."""
+    check_output_path(out_nc, [ingest_nc, profiles_nc])
     with open_stage_file(ingest_nc, "ingest") as ds:
         ing = ds.load()
     need = [k for k in ("test_id", "vacuum_kPa", "support_span_mm", "load_span_mm") if k not in ing.attrs]

@@ -151,6 +151,10 @@ def test_outputs_that_would_replace_an_input_a_folder_or_raw_data_are_refused(tm
     with pytest.raises(ValueError, match=r"lies inside the raw data folder .*raw; nothing"):
         check_output_path(tmp_path / "raw" / "campaign" / "T-01.nc", raw_folder=raw_test)
     check_output_path(tmp_path / "results" / "ingest" / "T-01.nc", raw_folder=raw_test)
+    # a project that itself lives under some ".../raw/..." folder, its data elsewhere
+    other = tmp_path / "raw" / "project" / "data" / "campaign" / "T-02"
+    other.mkdir(parents=True)
+    check_output_path(tmp_path / "raw" / "project" / "results" / "T-02.nc", raw_folder=other)
 
 
 def test_stage_commands_refuse_a_bad_output_before_any_work(tmp_path, monkeypatch, capsys):

@@ -81,8 +81,9 @@ def check_output_path(out: str | os.PathLike, inputs=(), raw_folder=None) -> Pat
 
     Refused: an existing folder (the result is a file), any of the stage's own ``inputs``
     (they would be replaced by the result), and for ingestion a path inside the raw test
-    folder ``raw_folder`` or inside a ``raw`` folder that holds it (nothing under ``raw/`` is
-    ever written). Returns ``out`` as a Path.
+    folder ``raw_folder`` or, in the layout ``raw/<campaign>/<test>``, inside that ``raw``
+    folder (nothing under ``raw/`` is ever written; a ``raw`` folder higher up, e.g. the
+    project living under ``/data/raw/``, is not taken for it). Returns ``out`` as a Path.
     """
     p = Path(out)
     if p.is_dir():
@@ -95,7 +96,8 @@ def check_output_path(out: str | os.PathLike, inputs=(), raw_folder=None) -> Pat
                              f"(the input would be replaced by the result)")
     if raw_folder is not None:
         folder = Path(raw_folder).resolve()
-        guarded = [folder] + [a for a in folder.parents if a.name == "raw"][:1]
+        root = folder.parent.parent  # raw/<campaign>/<test>: the raw data folder itself
+        guarded = [folder] + ([root] if root.name == "raw" else [])
         for g in guarded:
             if target.is_relative_to(g):
                 what = "the raw test folder" if g == folder else "the raw data folder"

@@ -97,3 +97,29 @@ def test_cli_renders_a_scene(tmp_path):
     bad.write_text(yaml.safe_dump(make(camera={"n_frames": 0})))
     assert main(["synth", str(bad), "--out", str(tmp_path / "x")]) == 2
     assert not (tmp_path / "x").exists()
+
+
+def test_a_render_replaces_only_a_new_empty_or_earlier_render_folder(tmp_path, monkeypatch, capsys):
+    from vppdic.testing.raw_folder import write_example_folder
+
+    scene = tmp_path / "t.yaml"
+    scene.write_text(yaml.safe_dump(make(name="tiny")))
+    lab = write_example_folder(tmp_path / "raw" / "lab" / "S50-91kPa-01")
+    before = {p: p.read_bytes() for p in lab.rglob("*") if p.is_file()}
+    assert main(["synth", str(scene), "--out", str(lab)]) == 2
+    assert "exists and is not an earlier synthetic render" in capsys.readouterr().err
+    assert {p: p.read_bytes() for p in lab.rglob("*") if p.is_file()} == before  # untouched
+    assert not list(lab.parent.glob(".*"))  # nothing rendered beside it either
+    (tmp_path / "a-file").write_text("x")
+    with pytest.raises(ValueError, match=r"a-file: is a file; expected the folder"):
+        render_scene(scene, tmp_path / "a-file")
+    (tmp_path / "empty").mkdir()
+    out = render_scene(scene, tmp_path / "empty")
+    first = (out / "truth.nc").stat().st_mtime_ns
+    assert render_scene(scene, out) == out  # an earlier render is replaced
+    assert (out / "truth.nc").stat().st_mtime_ns >= first and (out / "manifest.yaml").is_file()
+    monkeypatch.chdir(out)
+    with pytest.raises(ValueError, match=r"is the working folder or holds it"):
+        render_scene(scene, ".")
+    with pytest.raises(ValueError, match=r"is the working folder or holds it"):
+        render_scene(scene, tmp_path)

@@ -183,13 +183,51 @@ def manifest(scene: Scene, roi: dict[str, int], video_gauge: dict | None) -> dic
     return m
 
 
+def is_synthetic_render(folder: str | os.PathLike) -> bool:
+    """True if ``folder`` holds a render of :func:`render_scene` (its ``truth.nc`` carries the
+    scene name and deformation kind, which no lab folder has)."""
+    truth = Path(folder) / "truth.nc"
+    if not truth.is_file():
+        return False
+    import h5py
+
+    try:
+        with h5py.File(truth, "r") as fh:
+            return "scene" in fh.attrs and "deformation_kind" in fh.attrs
+    except OSError:
+        return False
+
+
+def check_render_target(out_dir: str | os.PathLike) -> Path:
+    """Refuse (``ValueError``) an output folder that rendering would destroy: a file, the working
+    folder or one that holds it, or an existing folder that is neither empty nor an earlier
+    render (a lab test folder, a results tree...). Rendering replaces the folder as a whole."""
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"{out}: is a file; expected the folder to render the scene into")
+    if not out.exists():
+        return out
+    here = Path.cwd().resolve()
+    if out.resolve() == here or out.resolve() in here.parents:
+        raise ValueError(f"{out}: is the working folder or holds it; a render replaces its "
+                         f"folder as a whole: give a new folder (e.g. results/synthetic/<scene>)")
+    if any(out.iterdir()) and not is_synthetic_render(out):
+        raise ValueError(f"{out}: exists and is not an earlier synthetic render (no truth.nc "
+                         f"written by vppdic synth); a render replaces its folder as a whole, so "
+                         f"it is refused here: give a new or empty folder")
+    return out
+
+
 def render_scene(scene_path: str | os.PathLike, out_dir: str | os.PathLike, *, threads: int = 1) -> Path:
-    """Render ``scene_path`` (YAML) into the raw-layout folder ``out_dir`` (replaced atomically)."""
+    """Render ``scene_path`` (YAML) into the raw-layout folder ``out_dir`` (replaced atomically).
+
+    ``out_dir`` must be new, empty or an earlier render (:func:`check_render_target`): any
+    other folder, a lab test folder above all, is refused before anything is rendered."""
     import numba
 
+    out = check_render_target(out_dir)
     numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     scene = load_scene(scene_path)
-    out = Path(out_dir)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.parent / f".{out.name}.tmp-{os.getpid()}"
     shutil.rmtree(tmp, ignore_errors=True)

@@ -9,7 +9,7 @@ import xarray as xr
 import yaml
 
 from vppdic.cli import main
-from vppdic.stages.synth import render_scene
+from vppdic.stages.synth import is_synthetic_render, render_scene
 from vppdic.synth import logs
 from vppdic.synth.scene import Scene, load_scene
 
@@ -118,8 +118,15 @@ def test_a_render_replaces_only_a_new_empty_or_earlier_render_folder(tmp_path, m
     first = (out / "truth.nc").stat().st_mtime_ns
     assert render_scene(scene, out) == out  # an earlier render is replaced
     assert (out / "truth.nc").stat().st_mtime_ns >= first and (out / "manifest.yaml").is_file()
+    # what Snakemake leaves of an earlier render before re-running it: the declared outputs
+    # removed, an undeclared videogauge.csv kept; the workflow owns that folder
+    for name in ("manifest.yaml", "load.csv", "pressure.csv", "truth.nc"):
+        (out / name).unlink()
+    with pytest.raises(ValueError, match=r"exists and is not an earlier synthetic render"):
+        render_scene(scene, out)
+    assert render_scene(scene, out, owned=True) == out and is_synthetic_render(out)
     monkeypatch.chdir(out)
     with pytest.raises(ValueError, match=r"is the working folder or holds it"):
-        render_scene(scene, ".")
+        render_scene(scene, ".", owned=True)
     with pytest.raises(ValueError, match=r"is the working folder or holds it"):
         render_scene(scene, tmp_path)

@@ -198,10 +198,14 @@ def is_synthetic_render(folder: str | os.PathLike) -> bool:
         return False
 
 
-def check_render_target(out_dir: str | os.PathLike) -> Path:
+def check_render_target(out_dir: str | os.PathLike, *, owned: bool = False) -> Path:
     """Refuse (``ValueError``) an output folder that rendering would destroy: a file, the working
     folder or one that holds it, or an existing folder that is neither empty nor an earlier
-    render (a lab test folder, a results tree...). Rendering replaces the folder as a whole."""
+    render (a lab test folder, a results tree...). Rendering replaces the folder as a whole.
+
+    ``owned=True``: the caller owns the folder and what is left in it (the workflow's
+    ``results/synthetic/<scene>``, whose declared outputs Snakemake removes before a re-render
+    but not an undeclared ``videogauge.csv``), so only the first two are refused."""
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ValueError(f"{out}: is a file; expected the folder to render the scene into")
@@ -211,21 +215,23 @@ def check_render_target(out_dir: str | os.PathLike) -> Path:
     if out.resolve() == here or out.resolve() in here.parents:
         raise ValueError(f"{out}: is the working folder or holds it; a render replaces its "
                          f"folder as a whole: give a new folder (e.g. results/synthetic/<scene>)")
-    if any(out.iterdir()) and not is_synthetic_render(out):
+    if not owned and any(out.iterdir()) and not is_synthetic_render(out):
         raise ValueError(f"{out}: exists and is not an earlier synthetic render (no truth.nc "
                          f"written by vppdic synth); a render replaces its folder as a whole, so "
                          f"it is refused here: give a new or empty folder")
     return out
 
 
-def render_scene(scene_path: str | os.PathLike, out_dir: str | os.PathLike, *, threads: int = 1) -> Path:
+def render_scene(scene_path: str | os.PathLike, out_dir: str | os.PathLike, *, threads: int = 1,
+                 owned: bool = False) -> Path:
     """Render ``scene_path`` (YAML) into the raw-layout folder ``out_dir`` (replaced atomically).
 
     ``out_dir`` must be new, empty or an earlier render (:func:`check_render_target`): any
-    other folder, a lab test folder above all, is refused before anything is rendered."""
+    other folder, a lab test folder above all, is refused before anything is rendered;
+    ``owned=True`` (the workflow) replaces whatever its own output folder holds."""
     import numba
 
-    out = check_render_target(out_dir)
+    out = check_render_target(out_dir, owned=owned)
     numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     scene = load_scene(scene_path)
     out.parent.mkdir(parents=True, exist_ok=True)

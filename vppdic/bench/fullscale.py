@@ -43,6 +43,7 @@ import yaml
 from vppdic import kernel_cache, resources
 from vppdic.bench.folders import subset_folder
 from vppdic.bench.naive_reference import machine_reference
+from vppdic.io.config_file import read_config_file
 
 log = logging.getLogger(__name__)
 
@@ -229,13 +230,6 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, {mem:.0f} GiB, Python {platform.python_version()}"
 
 
-def load_config(path: str | None) -> dict[str, Any]:
-    """The workflow config the stages run with (:func:`vppdic.io.config_file.read_config_file`)."""
-    from vppdic.io.config_file import read_config_file
-
-    return dict(read_config_file(path))
-
-
 def truncated_scene(scene_path: Path, out_root: Path, n_frames: int) -> Path:
     """The scene itself, or a copy under ``out_root`` that renders only its first frames."""
     spec = yaml.safe_load(scene_path.read_text())
@@ -353,7 +347,7 @@ def main(argv: list[str] | None = None) -> int:
         raise ValueError("--frames: give positive frame counts, e.g. --frames 135 270 540")
     out_root = Path(args.out)
     out_root.mkdir(parents=True, exist_ok=True)
-    config = load_config(args.config)
+    config = read_config_file(args.config)  # the workflow config the stages run with
     print(f"fullscale benchmark on {machine()}")
     scene = Path(args.scene)
     if args.test_dir:

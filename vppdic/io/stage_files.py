@@ -67,9 +67,15 @@ def open_stage_file(path: str | os.PathLike, kind: str):
                + [f"variable {v!r}" for v in spec.variables if v not in ds.variables])
     if missing:
         ds.close()
-        raise ValueError(f"{p}: not {_article(kind)} {kind} result file (no {', '.join(missing)}); give the "
-                         f"file made by {spec.made_by}")
+        raise ValueError(f"{p}: not {_article(kind)} {kind} result file (no "
+                         f"{', '.join(missing)}); give the file made by {spec.made_by}")
     return ds
+
+
+def load_stage_file(path: str | os.PathLike, kind: str):
+    """:func:`open_stage_file`, read into memory and the file closed."""
+    with open_stage_file(path, kind) as ds:
+        return ds.load()
 
 
 def _article(word: str) -> str:

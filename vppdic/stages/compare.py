@@ -21,7 +21,7 @@ import xarray as xr
 
 from vppdic.compare.fields import frame_stats, interpolate_onto
 from vppdic.io import davis, sha256_file, write_dataset
-from vppdic.io.stage_files import check_output_path, open_stage_file
+from vppdic.io.stage_files import check_output_path, load_stage_file
 from vppdic.status import Status
 
 log = logging.getLogger(__name__)
@@ -107,10 +107,8 @@ def run_compare(dic_nc: str | Path, ingest_nc: str | Path, out_nc: str | Path, *
                 figure: str | Path | None = None) -> Path:
     """Compare one test's DIC result with its DaVis vector fields; write ``out_nc`` (+ PNG)."""
     check_output_path(out_nc, [dic_nc, ingest_nc])
-    with open_stage_file(ingest_nc, "ingest") as ing:
-        ing = ing.load()
-    with open_stage_file(dic_nc, "dic") as dic:
-        dic = dic.load()
+    ing = load_stage_file(ingest_nc, "ingest")
+    dic = load_stage_file(dic_nc, "dic")
     test_dir, spec = _vector_spec(ing, ingest_nc)
     files = davis.vector_files(test_dir, spec)
     p = float(ing.attrs["pixel_size_mm"])

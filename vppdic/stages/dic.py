@@ -41,11 +41,10 @@ def run_dic(ingest_nc: str | Path, out_nc: str | Path, *, config: DicConfig,
     from vppdic.io import sha256_file
     from vppdic.io.images import read_frame
     from vppdic.io.provenance import atomic_path, provenance_attrs
-    from vppdic.io.stage_files import check_output_path, open_stage_file
+    from vppdic.io.stage_files import check_output_path, load_stage_file
 
     check_output_path(out_nc, [ingest_nc])
-    with open_stage_file(ingest_nc, "ingest") as ing:
-        ing = ing.load()
+    ing = load_stage_file(ingest_nc, "ingest")
     for name in ("frame_path",):
         if name not in ing:
             raise ValueError(f"{ingest_nc}: no variable {name!r}; re-run the ingest stage")

@@ -20,7 +20,7 @@ import xarray as xr
 from vppdic import resources
 from vppdic.config import ModelsConfig, ReportConfig
 from vppdic.io import atomic_path, provenance_attrs
-from vppdic.io.stage_files import check_output_path, open_stage_file
+from vppdic.io.stage_files import check_output_path, load_stage_file
 from vppdic.report import figures, paper
 from vppdic.report import sensitivity as sens
 from vppdic.report.campaign_status import (ingest_warnings, status_markdown, usable_tests,
@@ -47,11 +47,6 @@ KINEMATICS = ("frame_load_N", "neutral_axis_mm", "thinning_edges_mm", "thinning_
               "curvature_per_mm")
 UNITS = {"frame_load_N": "N", "neutral_axis_mm": "mm", "thinning_edges_mm": "mm",
          "thinning_integral_mm": "mm", "curvature_per_mm": "1/mm"}
-
-
-def _open(path, kind: str) -> xr.Dataset:
-    with open_stage_file(path, kind) as ds:
-        return ds.load()
 
 
 def _write_text(path: Path, text: str) -> None:
@@ -97,7 +92,7 @@ def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
     cards_dir = Path(cards_dir or resources.cards_dir())
     out_dir = Path(out_h5).parent
     fig_dir = Path(figures_dir)
-    ingests = [_open(p, "ingest") for p in ingest_files]
+    ingests = [load_stage_file(p, "ingest") for p in ingest_files]
     keep, unusable = usable_tests(ingests, config)
     failures += unusable
     if not keep:
@@ -114,7 +109,7 @@ def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
     overlay, groups, gattrs = [], {}, {}
     jcp_warnings: dict[str, list[str]] = {}
     for test, ing, mpath in zip(test_ids, ingests, model_files):
-        mod = _open(mpath, "models")
+        mod = load_stage_file(mpath, "models")
         jcp_warnings[test] = model_warnings(mod)
         d_t, p_t = loading_branch(ing["displacement_mm"].values, ing["load_N"].values)
         entry = {"test_id": test, "vacuum_kPa": vacuum[test], "displacement_mm": d_t,
@@ -156,7 +151,8 @@ def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
         "rms_over_peak_pct": (table.rms_over_peak_pct, "%", "RMS load error / peak test load"),
         "n_tests": (table.n_tests, "1", "tests at this level"),
     }
-    stiff_rows = _stiffness_rows([_open(p, "stiffness") for p in stiffness_files], test_ids, vacuum)
+    stiff_rows = _stiffness_rows([load_stage_file(p, "stiffness") for p in stiffness_files],
+                                 test_ids, vacuum)
     for entry, ing, row in zip(overlay, ingests, stiff_rows):
         entry["end_tangent_fraction"] = end_tangent_fraction(
             entry["displacement_mm"], entry["load_N"], row.get("EI_i_ld_Nmm2", np.nan),
@@ -174,7 +170,7 @@ def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
             for c in sdf.columns}
     kin: dict[str, dict[str, np.ndarray]] = {}
     for test, ppath in zip(test_ids, profile_files):
-        prof = _open(ppath, "profiles")
+        prof = load_stage_file(ppath, "profiles")
         k = {v: prof[v].values for v in KINEMATICS if v in prof}
         if len(k) == len(KINEMATICS):
             kin[test] = k

@@ -26,7 +26,7 @@ import xarray as xr
 
 from vppdic.config import StiffnessConfig
 from vppdic.io import write_dataset
-from vppdic.io.stage_files import check_output_path, open_stage_file
+from vppdic.io.stage_files import check_output_path, load_stage_file, open_stage_file
 from vppdic.mechanics import fit_flexural_stiffness, fit_moment_curvature
 from vppdic.mechanics.loadlog import detect_signs
 from vppdic.mechanics.stiffness import StiffnessResult
@@ -89,8 +89,7 @@ def _nan_result(status: Status, reason: str) -> StiffnessResult:
 def run_stiffness(ingest_nc, profiles_nc, out_nc, *, config: StiffnessConfig) -> Path:
     """Fit EI_i / EI_p of one test from both sources and write ``out_nc``."""
     check_output_path(out_nc, [ingest_nc, profiles_nc])
-    with open_stage_file(ingest_nc, "ingest") as ds:
-        ing = ds.load()
+    ing = load_stage_file(ingest_nc, "ingest")
     need = [k for k in ("test_id", "vacuum_kPa", "support_span_mm", "load_span_mm") if k not in ing.attrs]
     if need or "displacement_mm" not in ing or "load_N" not in ing:
         raise ValueError(f"{ingest_nc}: not an ingest file (missing {need or 'load log'}); re-run ingest")
@@ -105,8 +104,7 @@ def run_stiffness(ingest_nc, profiles_nc, out_nc, *, config: StiffnessConfig) ->
     sd, sp = detect_signs(d[ok], p[ok]) if ok.sum() else (1.0, 1.0)
     inputs = [ingest_nc]
     if profiles_nc is not None and Path(profiles_nc).is_file():
-        with open_stage_file(profiles_nc, "profiles") as ds:
-            prof = ds.load()
+        prof = load_stage_file(profiles_nc, "profiles")
         m = np.asarray(prof["moment_Nmm"].values, float)
         k = np.asarray(prof["curvature_per_mm"].values, float)
         fd = prof["frame_displacement_mm"].values if "frame_displacement_mm" in prof else None

@@ -21,7 +21,7 @@ from vppdic.config import StrainConfig
 from vppdic.io import write_dataset
 from vppdic.io.framestream import write_frame_blocks
 from vppdic.io.provenance import atomic_path, provenance_attrs
-from vppdic.io.stage_files import check_output_path, open_stage_file
+from vppdic.io.stage_files import check_output_path, load_stage_file, open_stage_file
 from vppdic.mechanics.fourpoint import moment_constant_region, shear_span_mm
 from vppdic.status import Status, flag_attrs
 from vppdic.strain import profiles as pr
@@ -323,8 +323,7 @@ def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
     ``<test_id>_profiles.png``; ``test_id`` defaults to the ingest file's ``test_id``.
     """
     check_output_path(out_nc, [strain_nc, dic_nc, ingest_nc])
-    with open_stage_file(ingest_nc, "ingest") as g:
-        ingest = g.load()
+    ingest = load_stage_file(ingest_nc, "ingest")
     a = ingest.attrs
     manifest = json.loads(a.get("manifest_json", "{}"))
     height = float(a["height_mm"])

@@ -1,6 +1,5 @@
 """Shared analytic speckle scenes for the DIC tests and the DIC hard cases (rendered once per
 pytest run; exact Gaussian-dot truth, no interpolated images)."""
-import numpy as np
 import pytest
 
 from vppdic.testing import dic_images as T

@@ -1,5 +1,3 @@
-import numpy as np
-
 from vppdic.bench.tradeoff import Setting, Study, pareto_front, summary_rows, time_repeated
 
 

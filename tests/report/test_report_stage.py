@@ -91,7 +91,6 @@ def test_report_roundtrip(tmp_path):
 
 def test_report_with_cards_has_sensitivity_paper_tables_and_warnings(tmp_path):
     import json
-    from pathlib import Path
     specs = [("t23", 23.0, 1.2), ("t91", 91.0, 1.05)]
     files = [_files(tmp_path, *s) for s in specs]
     # a models file that carries JC-p warnings (the attribute of the models stage)

@@ -241,7 +241,6 @@ def main(argv: list[str] | None = None) -> int:
         sweep(spans=tuple(float(x) for x in args.spans.split(",")),
               options=tuple(args.options.split(",")), viscosity_s=args.viscosity)
         return 0
-    d200 = np.linspace(0.0, 90.0, 200)
     study, t_def = fibre_study(args.repeats)
     print(f"fibre default (200 fibres, 160 steps): 200-point curve {1e3 * t_def:.1f} ms "
           f"(target < 200 ms) -- baseline of the ratios below")

@@ -184,3 +184,83 @@ def test_stage_commands_refuse_a_bad_output_before_any_work(tmp_path, monkeypatc
     with open_stage_file(ingest, "ingest") as ds:  # still the ingest file
         assert ds.attrs["ingest_status"] == "ok"
     assert not (tmp_path / "s.nc").exists()
+
+
+def test_later_stages_refuse_outputs_inside_the_raw_data_their_inputs_came_from(tmp_path):
+    """The ingest file names its raw test folder; every later result names its inputs, so a
+    strain or report output is traced back to the raw folder through the chain of files."""
+    from vppdic.io.stage_files import check_output_folder, check_output_path, recorded_test_folders
+
+    raw_test = tmp_path / "raw" / "campaign" / "T-01"
+    raw_test.mkdir(parents=True)
+    (raw_test / "load.csv").write_text("Time (s),Load (N)\n0,0\n")
+    ingest = _write(tmp_path / "ingest.nc", ["load_N"],
+                    {"ingest_status": "ok", "test_id": "T-01", "test_folder": str(raw_test)})
+    dic = _write(tmp_path / "dic.nc", ["u", "v", "status"],
+                 {"input_sha256_json": json.dumps({str(ingest): "0" * 64})})
+    strain = _write(tmp_path / "strain.nc", ["exx", "eyy", "exy"],
+                    {"input_sha256_json": json.dumps({str(dic): "0" * 64})})
+    assert recorded_test_folders([strain]) == [raw_test.resolve()]
+    assert recorded_test_folders([tmp_path / "missing.nc", tmp_path]) == []
+    for out, inputs in [(raw_test / "load.csv", [ingest]), (raw_test / "new.nc", [dic]),
+                        (raw_test / "sub" / "p.nc", [strain, dic, ingest]),
+                        (tmp_path / "raw" / "campaign" / "x.nc", [strain])]:
+        with pytest.raises(ValueError, match=r"lies inside the raw (test|data) folder"):
+            check_output_path(out, inputs, kind="profiles")
+    with pytest.raises(ValueError, match=r"lies inside the raw test folder"):
+        check_output_folder(raw_test / "figures", [ingest])
+    assert check_output_path(tmp_path / "results" / "p.nc", [strain]) == tmp_path / "results" / "p.nc"
+    assert (raw_test / "load.csv").read_text() == "Time (s),Load (N)\n0,0\n"
+
+
+def test_an_existing_file_is_replaced_only_by_a_result_of_its_own_kind(tmp_path):
+    from vppdic.io.stage_files import REPORT, check_output_folder, check_output_path
+
+    ingest = _write(tmp_path / "ingest.nc", ["load_N"], {"ingest_status": "ok", "test_id": "t"})
+    earlier = _write(tmp_path / "models.nc", ["vppb_load_N", "jcp_load_N"])
+    notes = tmp_path / "notes.txt"
+    notes.write_text("lab notebook\n")
+    assert check_output_path(earlier, [ingest], kind="models") == earlier
+    for out, kind, what in [(notes, "models", "models"), (earlier, "dic", "dic"),
+                            (ingest, REPORT, "report")]:
+        with pytest.raises(ValueError, match=rf"exists and is not an earlier {what} result file"):
+            check_output_path(out, [], kind=kind)
+    assert notes.read_text() == "lab notebook\n"
+    with pytest.raises(ValueError, match=r"notes\.txt: exists and is not a folder"):
+        check_output_folder(notes, [ingest])
+
+
+def test_stage_commands_never_write_into_the_raw_folder(tmp_path, monkeypatch, capsys):
+    """Every stage command, given an output in the raw test folder (a new file or one of the
+    raw files), refuses it before any work and leaves the raw folder byte-identical."""
+    import hashlib
+
+    from vppdic.testing.raw_folder import write_example_folder
+
+    monkeypatch.chdir(tmp_path)
+    folder = write_example_folder(tmp_path / "raw" / "demo" / "S50-91kPa-01")
+
+    def state():
+        return {p.relative_to(folder): hashlib.sha256(p.read_bytes()).hexdigest()
+                for p in sorted(folder.rglob("*")) if p.is_file()}
+
+    before = state()
+    ingest = tmp_path / "results" / "ingest" / f"{folder.name}.nc"
+    assert main(["ingest", str(folder), str(ingest)]) == 0
+    dic = _write(tmp_path / "dic.nc", ["u", "v", "status"],
+                 {"input_sha256_json": json.dumps({str(ingest): "0" * 64})})
+    frame = sorted((folder / "images").iterdir())[0]
+    capsys.readouterr()
+    for argv in [["dic", str(ingest), str(frame)],
+                 ["models", str(ingest), str(folder / "load.csv")],
+                 ["stiffness", str(ingest), "", str(folder / "manifest.yaml")],
+                 ["strain", str(dic), str(folder / "strain.nc")],
+                 ["profiles", str(tmp_path / "s.nc"), str(dic), str(ingest), str(folder / "p.nc")],
+                 ["profiles", str(tmp_path / "s.nc"), str(dic), str(ingest), "p.nc",
+                  "--figures-dir", str(folder)],
+                 ["report", folder.name, "--out", str(folder / "table_vi.h5")],
+                 ["report", folder.name, "--out", "r.h5", "--figures", str(folder / "fig")]]:
+        assert main(argv) == 2, argv
+        assert "lies inside the raw test folder" in capsys.readouterr().err, argv
+    assert state() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["dic.nc", "raw", "results"]

@@ -20,13 +20,15 @@ EYY = np.array([0.0, -5e-4, -1e-3, -1.5e-3, -2e-3])
 @pytest.fixture(scope="module")
 def stage_files(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("stage")
+    raw = tmp / "raw-test"  # the test folder the video-gauge log lives in; results beside it
+    raw.mkdir()
     dic, ox, oy = beam_sequence(kappa=KAPPA, y_na=YNA, eyy=EYY, p=P)
-    (tmp / "vg.csv").write_text("Time (s),Top strain\n" + "\n".join(
+    (raw / "vg.csv").write_text("Time (s),Top strain\n" + "\n".join(
         f"{t},{float(-k * (15.0 - yn) * 1.05)!r}" for t, k, yn in zip(range(5), KAPPA, YNA)) + "\n")
     manifest = {"video_gauge": {"file": "vg.csv", "time_column": "Time (s)", "lines": [
         {"name": "top", "column": "Top strain", "y_mm": 15.0, "x_from_mm": -25.0,
          "x_to_mm": 25.0}]}}
-    ing = ingest_dataset(5, p=P, ox=ox, oy=oy, manifest=manifest, test_folder=str(tmp))
+    ing = ingest_dataset(5, p=P, ox=ox, oy=oy, manifest=manifest, test_folder=str(raw))
     write_dataset(dic, tmp / "dic.nc", config={})
     write_dataset(ing, tmp / "ingest.nc", config={})
     cfg = StrainConfig()

@@ -12,6 +12,7 @@ an ingest file.
 """
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 from typing import NamedTuple
@@ -40,6 +41,8 @@ KINDS: dict[str, Kind] = {
                       variables=("status_i_ld", "status_p_ld")),
     "models": Kind("vppdic models INGEST.nc OUT.nc (results/models/<test>.nc)",
                    variables=("vppb_load_N", "jcp_load_N")),
+    "compare": Kind("vppdic compare DIC.nc INGEST.nc OUT.nc (results/compare/<test>.nc)",
+                    variables=("du_px", "davis_u_px")),
 }
 
 
@@ -82,14 +85,88 @@ def _article(word: str) -> str:
     return "an" if word[:1] in "aeiou" else "a"
 
 
-def check_output_path(out: str | os.PathLike, inputs=(), raw_folder=None) -> Path:
+#: the report's HDF5 file (not a per-test netCDF file, so not in :data:`KINDS`)
+REPORT = Kind("vppdic report TESTS... --out OUT.h5 (results/report/table_vi.h5)",
+              attrs=("tests_used_json",), variables=("table_vi",))
+
+
+def is_result_file(path: str | os.PathLike, kind: str | Kind) -> bool:
+    """Whether ``path`` is an HDF5 file with what every ``kind`` result has (root attributes
+    and variables of :data:`KINDS`, or :data:`REPORT`). Reads the root only."""
+    import h5py
+
+    spec = KINDS[kind] if isinstance(kind, str) else kind
+    try:
+        with h5py.File(path, "r") as f:
+            return (all(a in f.attrs for a in spec.attrs)
+                    and all(v in f for v in spec.variables))
+    except (OSError, ValueError):
+        return False
+
+
+def recorded_test_folders(paths, depth: int = 4) -> list[Path]:
+    """The raw test folders the result files ``paths`` were made from.
+
+    An ingest result names its folder (root attribute ``test_folder``); any other result names
+    its own input files (``input_sha256_json``), which are followed back, ``depth`` files at
+    most, to the ingest file. Files and folders that are missing or unreadable are skipped
+    (a stage's own opening of its inputs reports them)."""
+    import h5py
+
+    found: list[Path] = []
+    seen: set[str] = set()
+    todo = [(str(p), 0) for p in paths if p is not None and str(p) != ""]
+    while todo:
+        name, level = todo.pop()
+        if name in seen or level > depth:
+            continue
+        seen.add(name)
+        try:
+            with h5py.File(name, "r") as f:
+                folder = f.attrs.get("test_folder")
+                sources = f.attrs.get("input_sha256_json")
+        except (OSError, ValueError):
+            continue
+        if folder is not None:
+            folder = folder.decode() if isinstance(folder, bytes) else str(folder)
+            if folder and Path(folder).is_dir():
+                found.append(Path(folder).resolve())
+            continue
+        try:
+            names = list(json.loads(sources)) if sources is not None else []
+        except (TypeError, ValueError):
+            names = []
+        todo += [(n, level + 1) for n in names if n.endswith((".nc", ".h5"))]
+    return found
+
+
+def _raw_guard(p: Path, target: Path, folders) -> None:
+    """Refuse ``target`` inside one of the raw test ``folders`` or, in the layout
+    ``raw/<campaign>/<test>``, inside that ``raw`` folder (a ``raw`` folder higher up, e.g.
+    a project living under ``/data/raw/``, is not taken for it)."""
+    for folder in folders:
+        folder = Path(folder).resolve()
+        root = folder.parent.parent  # raw/<campaign>/<test>: the raw data folder itself
+        for g in [folder] + ([root] if root.name == "raw" else []):
+            if target == g or target.is_relative_to(g):
+                what = "the raw test folder" if g == folder else "the raw data folder"
+                raise ValueError(f"{p}: lies inside {what} {g}; nothing under raw data is "
+                                 f"written: give an output outside it (e.g. "
+                                 f"results/<stage>/<test>.nc)")
+
+
+def check_output_path(out: str | os.PathLike, inputs=(), raw_folder=None,
+                      kind: str | Kind | None = None) -> Path:
     """Refuse, before any work, an output path a stage must not write (``ValueError``).
 
-    Refused: an existing folder (the result is a file), any of the stage's own ``inputs``
-    (they would be replaced by the result), and for ingestion a path inside the raw test
-    folder ``raw_folder`` or, in the layout ``raw/<campaign>/<test>``, inside that ``raw``
-    folder (nothing under ``raw/`` is ever written; a ``raw`` folder higher up, e.g. the
-    project living under ``/data/raw/``, is not taken for it). Returns ``out`` as a Path.
+    Refused: an existing folder (the result is a file); any of the stage's own ``inputs``
+    (they would be replaced by the result); a path inside a raw test folder or, in the
+    layout ``raw/<campaign>/<test>``, inside that ``raw`` folder - the folder ``raw_folder``
+    of an ingestion, and the folders the ``inputs`` were made from
+    (:func:`recorded_test_folders`), so that nothing under raw data is ever written; and,
+    when ``kind`` is given, an existing file that is not an earlier result of that kind (a
+    mistyped path must not replace a load log, a frame or any other file). Returns ``out``
+    as a Path.
     """
     p = Path(out)
     if p.is_dir():
@@ -100,14 +177,21 @@ def check_output_path(out: str | os.PathLike, inputs=(), raw_folder=None) -> Pat
         if src is not None and str(src) != "" and Path(src).resolve() == target:
             raise ValueError(f"{p}: is also an input of this stage; give another output path "
                              f"(the input would be replaced by the result)")
-    if raw_folder is not None:
-        folder = Path(raw_folder).resolve()
-        root = folder.parent.parent  # raw/<campaign>/<test>: the raw data folder itself
-        guarded = [folder] + ([root] if root.name == "raw" else [])
-        for g in guarded:
-            if target.is_relative_to(g):
-                what = "the raw test folder" if g == folder else "the raw data folder"
-                raise ValueError(f"{p}: lies inside {what} {g}; nothing under raw data is "
-                                 f"written: give an output outside it (e.g. "
-                                 f"results/ingest/<test>.nc)")
+    folders = ([raw_folder] if raw_folder is not None else []) + recorded_test_folders(inputs)
+    _raw_guard(p, target, folders)
+    if kind is not None and p.exists() and not is_result_file(p, kind):
+        name = kind if isinstance(kind, str) else "report"
+        raise ValueError(f"{p}: exists and is not an earlier {name} result file; it is not "
+                         f"replaced: remove it yourself or give another output path")
+    return p
+
+
+def check_output_folder(folder: str | os.PathLike, inputs=()) -> Path:
+    """Refuse, before any work, a figures folder that is an existing file or lies inside the
+    raw data the ``inputs`` were made from (as :func:`check_output_path`)."""
+    p = Path(folder)
+    if p.exists() and not p.is_dir():
+        raise ValueError(f"{p}: exists and is not a folder; expected the folder for the "
+                         f"figures")
+    _raw_guard(p, p.resolve(), recorded_test_folders(inputs))
     return p

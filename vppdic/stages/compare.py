@@ -106,7 +106,9 @@ def _vector_spec(ingest: xr.Dataset, source: str | Path) -> tuple[Path, dict[str
 def run_compare(dic_nc: str | Path, ingest_nc: str | Path, out_nc: str | Path, *,
                 figure: str | Path | None = None) -> Path:
     """Compare one test's DIC result with its DaVis vector fields; write ``out_nc`` (+ PNG)."""
-    check_output_path(out_nc, [dic_nc, ingest_nc])
+    check_output_path(out_nc, [dic_nc, ingest_nc], kind="compare")
+    if figure is not None:
+        check_output_path(figure, [dic_nc, ingest_nc, out_nc])
     ing = load_stage_file(ingest_nc, "ingest")
     dic = load_stage_file(dic_nc, "dic")
     test_dir, spec = _vector_spec(ing, ingest_nc)

@@ -43,7 +43,7 @@ def run_dic(ingest_nc: str | Path, out_nc: str | Path, *, config: DicConfig,
     from vppdic.io.provenance import atomic_path, provenance_attrs
     from vppdic.io.stage_files import check_output_path, load_stage_file
 
-    check_output_path(out_nc, [ingest_nc])
+    check_output_path(out_nc, [ingest_nc], kind="dic")
     ing = load_stage_file(ingest_nc, "ingest")
     for name in ("frame_path",):
         if name not in ing:

@@ -259,7 +259,7 @@ def ingest_test(test_dir: str | Path, out_nc: str | Path, *, config: IngestConfi
     ``hash_workers`` threads hash the image files (a runtime setting: it changes nothing in the
     result, so it is not part of ``config``). ``test_id``: when given (the workflow passes the
     folder name), the manifest's ``test_id`` must equal it."""
-    check_output_path(out_nc, raw_folder=test_dir)
+    check_output_path(out_nc, raw_folder=test_dir, kind="ingest")
     cfg = config or IngestConfig()
     test_dir = Path(test_dir)
     t0 = time.perf_counter()
@@ -369,8 +369,9 @@ def run_ingest(test_dir: str | Path, out_nc: str | Path, record_json: str | Path
     """
     test_dir = Path(test_dir)
     tid = test_id or test_dir.name
-    for out in (out_nc, record_json):  # a wrong output path is the caller's error, not the data's
-        check_output_path(out, raw_folder=test_dir)
+    # a wrong output path is the caller's error, not the data's
+    check_output_path(out_nc, raw_folder=test_dir, kind="ingest")
+    check_output_path(record_json, raw_folder=test_dir)
     try:
         ingest_test(test_dir, out_nc, config=config, test_id=test_id, hash_workers=hash_workers)
     except (KeyboardInterrupt, MemoryError):

@@ -188,7 +188,7 @@ def _curve_end_warning(d, load, solver: str) -> str:
 
 def run_models(ingest_nc, out_nc, *, config: ModelsConfig, cards_dir=None) -> Path:
     """Write ``out_nc`` with the VPPB and JC-p curves of the test in ``ingest_nc``."""
-    check_output_path(out_nc, [ingest_nc])
+    check_output_path(out_nc, [ingest_nc], kind="models")
     with open_stage_file(ingest_nc, "ingest") as ingest:
         t = _test_inputs(ingest, ingest_nc)
     ds = model_curves(t, config, cards_dir)

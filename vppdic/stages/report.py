@@ -20,7 +20,7 @@ import xarray as xr
 from vppdic import resources
 from vppdic.config import ModelsConfig, ReportConfig
 from vppdic.io import atomic_path, provenance_attrs
-from vppdic.io.stage_files import check_output_path, load_stage_file
+from vppdic.io.stage_files import REPORT, check_output_folder, check_output_path, load_stage_file
 from vppdic.report import figures, paper
 from vppdic.report import sensitivity as sens
 from vppdic.report.campaign_status import (ingest_warnings, status_markdown, usable_tests,
@@ -81,8 +81,9 @@ def run_report(ingest_files: Sequence[str], model_files: Sequence[str],
     listed at the top of ``index.md`` and in the root attributes ``failed_tests_json`` /
     ``n_failed_tests`` of the HDF5 file; Table VI and Table II count only the tests used
     (``tests_used_json``). Plausibility warnings of the ingest go to ``warnings_json``."""
-    check_output_path(out_h5, [*ingest_files, *model_files, *stiffness_files, *profile_files,
-                               *compare_files])
+    inputs = [*ingest_files, *model_files, *stiffness_files, *profile_files, *compare_files]
+    check_output_path(out_h5, inputs, kind=REPORT)
+    check_output_folder(figures_dir, ingest_files)
     if not (len(ingest_files) == len(model_files) == len(stiffness_files) == len(profile_files)):
         raise ValueError("run_report: ingest, model, stiffness and profile lists differ in length")
     failures = list(failures)

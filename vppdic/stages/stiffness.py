@@ -88,7 +88,7 @@ def _nan_result(status: Status, reason: str) -> StiffnessResult:
 
 def run_stiffness(ingest_nc, profiles_nc, out_nc, *, config: StiffnessConfig) -> Path:
     """Fit EI_i / EI_p of one test from both sources and write ``out_nc``."""
-    check_output_path(out_nc, [ingest_nc, profiles_nc])
+    check_output_path(out_nc, [ingest_nc, profiles_nc], kind="stiffness")
     ing = load_stage_file(ingest_nc, "ingest")
     need = [k for k in ("test_id", "vacuum_kPa", "support_span_mm", "load_span_mm") if k not in ing.attrs]
     if need or "displacement_mm" not in ing or "load_N" not in ing:

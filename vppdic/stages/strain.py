@@ -21,7 +21,8 @@ from vppdic.config import StrainConfig
 from vppdic.io import write_dataset
 from vppdic.io.framestream import write_frame_blocks
 from vppdic.io.provenance import atomic_path, provenance_attrs
-from vppdic.io.stage_files import check_output_path, load_stage_file, open_stage_file
+from vppdic.io.stage_files import (check_output_folder, check_output_path, load_stage_file,
+                                    open_stage_file)
 from vppdic.mechanics.fourpoint import moment_constant_region, shear_span_mm
 from vppdic.status import Status, flag_attrs
 from vppdic.strain import profiles as pr
@@ -81,7 +82,7 @@ def run_strain(dic_nc, out_nc, *, config: StrainConfig, ingest_nc=None,
     (:func:`vppdic.io.framestream.write_frame_blocks`), so memory does not grow with the
     number of frames of a camera-scale sequence.
     """
-    check_output_path(out_nc, [dic_nc, ingest_nc])
+    check_output_path(out_nc, [dic_nc, ingest_nc], kind="strain")
     face = None
     inputs = [dic_nc]
     if ingest_nc is not None and config.mask_edge_subsets:
@@ -322,7 +323,9 @@ def run_profiles(strain_nc, dic_nc, ingest_nc, out_nc, *, config: StrainConfig,
     Figures (when ``figures_dir`` is given): ``<test_id>_strain_maps.png`` and
     ``<test_id>_profiles.png``; ``test_id`` defaults to the ingest file's ``test_id``.
     """
-    check_output_path(out_nc, [strain_nc, dic_nc, ingest_nc])
+    check_output_path(out_nc, [strain_nc, dic_nc, ingest_nc], kind="profiles")
+    if figures_dir is not None:
+        check_output_folder(figures_dir, [ingest_nc])
     ingest = load_stage_file(ingest_nc, "ingest")
     a = ingest.attrs
     manifest = json.loads(a.get("manifest_json", "{}"))

@@ -15,3 +15,57 @@ def test_config_command_reports_bad_key(tmp_path):
                          capture_output=True, text=True)
     assert res.returncode == 2
     assert "dic.subset_px = 24" in res.stderr
+
+
+def test_a_terminated_command_removes_its_temporary_file(tmp_path, monkeypatch, capsys):
+    """SIGTERM (a scheduler's or a user's kill) unwinds like Ctrl-C: the atomic write in
+    progress removes its temporary file and the output never appears."""
+    import os
+    import signal
+    import time
+
+    import vppdic.stages.models as models_stage
+    from vppdic.cli import main
+    from vppdic.io.provenance import atomic_path
+
+    out = tmp_path / "out.nc"
+
+    def killed_while_writing(ingest_nc, out_nc, **_):
+        with atomic_path(out_nc) as tmp:
+            tmp.write_bytes(b"half a result")
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5)  # the handler interrupts this
+        raise AssertionError("not interrupted")
+
+    monkeypatch.setattr(models_stage, "run_models", killed_while_writing)
+    before = signal.getsignal(signal.SIGTERM)
+    assert main(["models", "--config", "", "in.nc", str(out)]) == 130
+    assert "vppdic models: interrupted" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+    assert signal.getsignal(signal.SIGTERM) is before  # the handler is the command's only
+
+
+def test_output_to_a_closed_pipe_and_unwritable_outputs_give_no_traceback(tmp_path):
+    shell = subprocess.run(f"{sys.executable} -m vppdic config --schema | head -1",
+                           shell=True, capture_output=True, text=True)
+    assert shell.stdout.startswith("$schema") and "Traceback" not in shell.stderr
+    (tmp_path / "afile").write_text("x")
+    r = subprocess.run([sys.executable, "-m", "vppdic", "models", "--config", "", "in.nc",
+                        str(tmp_path / "afile" / "out.nc")], capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "afile is a file, not a folder" in r.stderr
+
+
+def test_the_first_dic_run_says_it_compiles_the_kernels(tmp_path, monkeypatch, capsys):
+    from pathlib import Path
+
+    import vppdic.kernel_cache as kc
+    import vppdic.stages.dic as dic_stage
+    from vppdic.cli import main
+
+    monkeypatch.setattr(dic_stage, "run_dic", lambda ingest, out, **_: Path(out))
+    for cached, says in [([], True), ([Path("dic/__pycache__/icgn.solve_many-1.py311.nbi")],
+                                      False)]:
+        monkeypatch.setattr(kc, "cached_files", lambda cached=cached: cached)
+        assert main(["dic", "--config", "", "in.nc", str(tmp_path / "out.nc")]) == 0
+        assert ("numba compiles them on this first run" in capsys.readouterr().err) is says

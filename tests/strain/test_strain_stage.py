@@ -179,3 +179,34 @@ def test_chunked_profiles_equal_one_pass(stage_files, tmp_path):
             np.testing.assert_allclose(c[name].values, pr[name].values, rtol=1e-12, atol=1e-15,
                                        err_msg=name)
         np.testing.assert_array_equal(c.gauge_x_to_mm.values, pr.gauge_x_to_mm.values)
+
+
+def test_command_line_values_of_zero_are_refused_not_replaced_by_the_default(stage_files,
+                                                                             capsys):
+    from vppdic.cli import main
+
+    tmp, _, _ = stage_files
+    for argv, field in [
+        (["strain", "--config", "", "--window", "0", str(tmp / "dic.nc"), str(tmp / "w0.nc")],
+         "window_points"),
+        (["profiles", "--config", "", "--band-mm", "0", str(tmp / "strain.nc"),
+          str(tmp / "dic.nc"), str(tmp / "ingest.nc"), str(tmp / "b0.nc")], "band_mm"),
+    ]:
+        assert main(argv) == 2, argv
+        assert field in capsys.readouterr().err
+    assert not (tmp / "w0.nc").exists() and not (tmp / "b0.nc").exists()
+
+
+def test_a_window_larger_than_the_grid_can_hold_is_refused(stage_files):
+    tmp, s, _ = stage_files
+    ny, nx = s.sizes["y"], s.sizes["x"]
+    big = 2 * max(ny, nx) + 1
+    with pytest.raises(ValueError, match=rf"window of {big} x {big} points needs .* the DIC grid "
+                                         rf"has only {ny} x {nx} points"):
+        run_strain(tmp / "dic.nc", tmp / "big.nc", config=StrainConfig(window_points=big))
+    assert not (tmp / "big.nc").exists()
+    # the largest window that fits the grid still gives strains
+    w = min(ny, nx) - (1 - min(ny, nx) % 2)
+    run_strain(tmp / "dic.nc", tmp / "fits.nc", config=StrainConfig(window_points=w))
+    with xr.open_dataset(tmp / "fits.nc", engine="h5netcdf") as f:
+        assert np.isfinite(f.exx.values).any()

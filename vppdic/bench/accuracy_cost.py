@@ -214,7 +214,7 @@ def markdown_summary(studies: list[Study]) -> str:
 
 
 def main() -> int:
-    p = argparse.ArgumentParser(prog="vppdic bench accuracy-cost", description=__doc__,
+    p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", default="results/bench/accuracy_cost.h5")
     p.add_argument("--figure", default="results/figures/accuracy_cost.png")

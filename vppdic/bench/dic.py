@@ -196,7 +196,7 @@ def speed(repeats: int) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(prog="python -m vppdic.bench dic")
+    ap = argparse.ArgumentParser()
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="skip the slow baseline runs")
     ap.add_argument("--sample3", default=str(SAMPLE3),

@@ -202,8 +202,7 @@ def precision(repeats: int = 3, threads: int = 1) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m vppdic.bench dic_speed",
-                                 description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeats", type=int, default=3, help="alternating repeats per case")
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2],
                     help="thread counts to measure")

@@ -319,7 +319,7 @@ def summarise(results: list[Result], frames: list[int]) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="vppdic bench fullscale", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--frames", type=int, nargs="+", default=[135, 270, 540],
                     help="frame counts to run (first N frames of the scene) [frames]")
     ap.add_argument("--scene", default=str(resources.scene_path(SCENE)), help="scene YAML")

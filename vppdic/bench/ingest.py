@@ -59,7 +59,7 @@ def _read_all(files: list[Path]) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="vppdic bench ingest", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=600)
     ap.add_argument("--rows", type=int, default=2048)
     ap.add_argument("--cols", type=int, default=2448)

@@ -211,7 +211,7 @@ def narrow_band_viscosity(cases=((52.0, 480.0), (23.0, 480.0)), etas=(3.0, 1.0, 
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="vppdic bench jcp", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sweep", action="store_true",
                     help="only the FE robustness sweep (108 cases to 120 mm, 8 mm mesh; minutes)")
     ap.add_argument("--convergence", action="store_true",

@@ -52,7 +52,7 @@ def main(argv=None) -> int:
     from vppdic.synth.effects import apply_intensity_effects
     from vppdic.synth.scene import load_scene
 
-    ap = argparse.ArgumentParser(prog="vppdic bench render", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scene", default=str(SCENE))
     ap.add_argument("--frames", type=int, nargs="+", default=[0, 270, 540])
     ap.add_argument("--threads", type=int, default=2)

@@ -57,7 +57,7 @@ def _log(shape, ei0, ep0, ms, noise, seed):
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(prog="vppdic bench stiffness", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=5, help="noise realisations per case")
     ap.add_argument("--noise", type=float, nargs="+", default=[0.01, 0.02, 0.05],
                     help="load-cell noise std [N]")

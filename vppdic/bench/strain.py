@@ -116,7 +116,7 @@ def accuracy(noise: float = 0.007, pixel_size_mm: float = 0.051, height_mm: floa
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="vppdic bench strain", description=__doc__)
+    ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--ny", type=int, default=100)
     ap.add_argument("--nx", type=int, default=300)
     ap.add_argument("--step", type=float, default=8.0)

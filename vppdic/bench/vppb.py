@@ -47,7 +47,7 @@ def vppb_node_study(*, n_points: int = 200, d_max_mm: float = 90.0, repeats: int
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(prog="vppdic bench vppb", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--points", type=int, default=200, help="displacement points per curve")
     ap.add_argument("--d-max-mm", type=float, default=90.0, help="largest displacement [mm]")
     ap.add_argument("--repeats", type=int, default=7, help="timed repeats per setting")

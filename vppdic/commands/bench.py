@@ -3,17 +3,9 @@ underscores), e.g. ``vppdic bench accuracy-cost``, ``vppdic bench dic``, ``vppdi
 from __future__ import annotations
 
 import importlib
-import pkgutil
 import sys
 
-import vppdic.bench
-
-_NOT_BENCHMARKS = {"tradeoff"}
-
-
-def available() -> list[str]:
-    return sorted(m.name.replace("_", "-") for m in pkgutil.iter_modules(vppdic.bench.__path__)
-                  if not m.name.startswith("_") and m.name not in _NOT_BENCHMARKS)
+from vppdic.bench import available
 
 
 def _run(args) -> int:

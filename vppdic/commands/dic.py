@@ -6,10 +6,17 @@ from vppdic.io.config_file import config_help, config_section
 
 
 def _run(args) -> int:
+    import sys
+
+    from vppdic.kernel_cache import cached_files
     from vppdic.stages.dic import run_dic
 
     cfg = config_section(args.config, "dic")
     frames = tuple(args.frames) if args.frames else None
+    if not any(p.name.startswith("icgn.") for p in cached_files()):
+        print("vppdic dic: no compiled DIC kernels in the cache yet: numba compiles them on "
+              "this first run (1-3 minutes on 2 cores, once; later runs load them)",
+              file=sys.stderr)
     print(run_dic(args.ingest_nc, args.out_nc, config=DicConfig.from_mapping(cfg),
                   threads=args.threads, frames=frames))
     return 0

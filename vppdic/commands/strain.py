@@ -7,12 +7,10 @@ from vppdic.io.config_file import config_help, config_section
 
 def _config(args) -> StrainConfig:
     cfg = config_section(args.config, "strain")
-    if getattr(args, "window", None):
-        cfg["window_points"] = args.window
-    if getattr(args, "measure", None):
-        cfg["measure"] = args.measure
-    if getattr(args, "band_mm", None):
-        cfg["band_mm"] = args.band_mm
+    for name, key in (("window", "window_points"), ("measure", "measure"),
+                      ("band_mm", "band_mm")):
+        if getattr(args, name, None) is not None:  # 0 is a value (refused by the check)
+            cfg[key] = getattr(args, name)
     return StrainConfig.from_mapping(cfg)
 
 
@@ -37,7 +35,9 @@ def register(sub) -> None:
     p.add_argument("dic_nc", metavar="DIC.nc", help="results/dic/<test>.nc")
     p.add_argument("out_nc", metavar="OUT.nc", help="output strain netCDF (written atomically)")
     p.add_argument("--config", default=None, help=config_help("strain"))
-    p.add_argument("--window", type=int, default=0, help="fit window, points per side (odd)")
+    p.add_argument("--window", type=int, default=None,
+                   help="fit window: N x N grid points, N odd >= 3 (default: the config's "
+                        "strain.window_points, 9)")
     p.add_argument("--measure", choices=["small", "green-lagrange"], default=None)
     p.add_argument("--ingest", default=None, help="results/ingest/<test>.nc: mask DIC points "
                                                   "whose subset crosses the beam face edge")
@@ -50,6 +50,7 @@ def register(sub) -> None:
     q.add_argument("ingest_nc", metavar="INGEST.nc", help="results/ingest/<test>.nc")
     q.add_argument("out_nc", metavar="OUT.nc", help="output profiles netCDF")
     q.add_argument("--config", default=None, help=config_help("strain"))
-    q.add_argument("--band-mm", type=float, default=0.0, help="midspan band width [mm]")
+    q.add_argument("--band-mm", type=float, default=None,
+                   help="midspan band width [mm] (default: the config's strain.band_mm, 20)")
     q.add_argument("--figures-dir", default=None, help="write the strain-map/profile PNGs here")
     q.set_defaults(func=_run_profiles)

@@ -155,12 +155,25 @@ def _raw_guard(p: Path, target: Path, folders) -> None:
                                  f"results/<stage>/<test>.nc)")
 
 
+def _writable_parent(p: Path) -> None:
+    """Refuse ``p`` when the folder it goes in cannot be made or written: its nearest
+    existing ancestor is a file, or a folder this user may not write."""
+    up = p.parent
+    while not up.exists() and up != up.parent:
+        up = up.parent
+    if not up.is_dir():
+        raise ValueError(f"{p}: cannot be written: {up} is a file, not a folder")
+    if not os.access(up, os.W_OK | os.X_OK):
+        raise ValueError(f"{p}: cannot be written: no write permission in {up}")
+
+
 def check_output_path(out: str | os.PathLike, inputs=(), raw_folder=None,
                       kind: str | Kind | None = None) -> Path:
     """Refuse, before any work, an output path a stage must not write (``ValueError``).
 
     Refused: an existing folder (the result is a file); any of the stage's own ``inputs``
-    (they would be replaced by the result); a path inside a raw test folder or, in the
+    (they would be replaced by the result); a path whose folder cannot be made or written;
+    a path inside a raw test folder or, in the
     layout ``raw/<campaign>/<test>``, inside that ``raw`` folder - the folder ``raw_folder``
     of an ingestion, and the folders the ``inputs`` were made from
     (:func:`recorded_test_folders`), so that nothing under raw data is ever written; and,
@@ -179,6 +192,7 @@ def check_output_path(out: str | os.PathLike, inputs=(), raw_folder=None,
                              f"(the input would be replaced by the result)")
     folders = ([raw_folder] if raw_folder is not None else []) + recorded_test_folders(inputs)
     _raw_guard(p, target, folders)
+    _writable_parent(p)
     if kind is not None and p.exists() and not is_result_file(p, kind):
         name = kind if isinstance(kind, str) else "report"
         raise ValueError(f"{p}: exists and is not an earlier {name} result file; it is not "
@@ -194,4 +208,5 @@ def check_output_folder(folder: str | os.PathLike, inputs=()) -> Path:
         raise ValueError(f"{p}: exists and is not a folder; expected the folder for the "
                          f"figures")
     _raw_guard(p, p.resolve(), recorded_test_folders(inputs))
+    _writable_parent(p / "figure.png")
     return p

@@ -187,7 +187,7 @@ properties:
         type: integer
         minimum: 3
         default: 9
-        description: 'Local affine strain fit window, points per side (paper: 9) [1]; odd'
+        description: 'Local affine strain fit window: N x N grid points, N odd (paper: 9) [1]; odd'
       measure:
         type: string
         enum:

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from vppdic import units
 from vppdic.config import StiffnessConfig
 from vppdic.io import write_dataset
 from vppdic.io.stage_files import check_output_path, load_stage_file, open_stage_file
@@ -54,19 +55,19 @@ def result_variables(res: StiffnessResult, src: str) -> dict[str, xr.DataArray]:
     what = _SOURCES[src]
     wunit, wname = ("mm", "mm") if src == "ld" else ("1/mm", "per_mm")
     out = {
-        f"EI_i_{src}_Nmm2": _scalar(res.EI_i_Nmm2, "N mm2", f"initial flexural stiffness EI_i ({what})",
+        f"EI_i_{src}_Nmm2": _scalar(res.EI_i_Nmm2, units.N_MM2, f"initial flexural stiffness EI_i ({what})",
                                     method=res.method_i),
-        f"EI_p_{src}_Nmm2": _scalar(res.EI_p_Nmm2, "N mm2", f"plastic flexural stiffness EI_p read as the tangent ({what})",
+        f"EI_p_{src}_Nmm2": _scalar(res.EI_p_Nmm2, units.N_MM2, f"plastic flexural stiffness EI_p read as the tangent ({what})",
                                     definition="least-squares slope over the last plastic_fraction "
                                                "of the toe-corrected loading branch"),
-        f"EI_p_secant_{src}_Nmm2": _scalar(res.EI_p_secant_Nmm2, "N mm2",
+        f"EI_p_secant_{src}_Nmm2": _scalar(res.EI_p_secant_Nmm2, units.N_MM2,
                                            f"plastic flexural stiffness EI_p read as the secant ({what})",
                                            definition="load (moment) at the end of loading over the "
                                                       "toe-corrected displacement (curvature) there",
                                            read_at=float(res.secant_end_mm)),
-        f"EI_i_se_{src}_Nmm2": _scalar(res.EI_i_se_Nmm2, "N mm2", f"standard error of EI_i ({what})"),
-        f"EI_p_se_{src}_Nmm2": _scalar(res.EI_p_se_Nmm2, "N mm2", f"standard error of EI_p ({what})"),
-        f"EI_p_secant_se_{src}_Nmm2": _scalar(res.EI_p_secant_se_Nmm2, "N mm2",
+        f"EI_i_se_{src}_Nmm2": _scalar(res.EI_i_se_Nmm2, units.N_MM2, f"standard error of EI_i ({what})"),
+        f"EI_p_se_{src}_Nmm2": _scalar(res.EI_p_se_Nmm2, units.N_MM2, f"standard error of EI_p ({what})"),
+        f"EI_p_secant_se_{src}_Nmm2": _scalar(res.EI_p_secant_se_Nmm2, units.N_MM2,
                                               f"standard error of the secant EI_p ({what})"),
         f"status_i_{src}": _status(res.status_i, f"status of EI_i ({what})"),
         f"status_p_{src}": _status(res.status_p, f"status of EI_p ({what})"),
@@ -137,7 +138,7 @@ def run_stiffness(ingest_nc, profiles_nc, out_nc, *, config: StiffnessConfig) ->
         **diag_ld))
     log.info("%s: EI_i = %.4g +- %.2g, EI_p = %.4g +- %.2g N mm^2 (load-displacement)",
              out.attrs["test_id"], ld.EI_i_Nmm2, ld.EI_i_se_Nmm2, ld.EI_p_Nmm2, ld.EI_p_se_Nmm2)
-    return write_dataset(out, out_nc, config=config.to_dict(), inputs=inputs)
+    return write_dataset(out, out_nc, config={"stiffness": config.to_dict()}, inputs=inputs)
 
 
 def table_ii(stiffness_files: Iterable) -> pd.DataFrame:

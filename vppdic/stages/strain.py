@@ -68,6 +68,8 @@ def mask_off_face(dic: xr.Dataset, *, height_mm: float, pixel_size_mm: float,
     out["status"] = xr.where(off & (status == Status.OK), np.uint8(Status.MASKED),
                              status).astype(np.uint8).transpose(*dic.u.dims)
     out["status"].attrs = flag_attrs()
+    for name in out.coords:  # xr.where drops the coordinates' units
+        out[name].attrs = dict(dic[name].attrs)
     out.attrs["edge_rows_masked"] = n_off
     return out
 
@@ -226,7 +228,9 @@ def compute_profiles(strain: xr.Dataset, dic: xr.Dataset, *, height_mm: float,
                                         "thinning_edges_mm - thinning_integral_mm"),
          "edge_row_top_mm": fvar(y_top, units.MILLIMETRE, "height of the top valid row"),
          "edge_row_bottom_mm": fvar(y_bot, units.MILLIMETRE, "height of the bottom valid row")},
-        coords={"frame": frames, "height": ("height", Y, {
+        coords={"frame": ("frame", frames, {"units": units.DIMENSIONLESS,
+                                             "long_name": "frame index"}),
+                "height": ("height", Y, {
             "units": units.MILLIMETRE, "long_name": "specimen Y up from mid-height"})})
     lines = lines if lines is not None else default_lines(height_mm)
     if clip_lines:

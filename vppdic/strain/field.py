@@ -43,7 +43,7 @@ def strain_field(displacement: xr.Dataset, *, window: int = StrainOptions.window
         output of :func:`vppdic.dic.correlate`, or a sequence on ``("frame", "y", "x")``); an
         optional ``status`` variable excludes non-OK points.
     window : int
-        Odd number of grid points per side of the fitting window (paper: 9).
+        Grid points along each edge of the square fitting window, odd (N x N; paper: 9).
     measure : StrainMeasure or str
         ``"small"`` or ``"green-lagrange"``.
     min_valid_fraction : float
@@ -94,6 +94,12 @@ def strain_field(displacement: xr.Dataset, *, window: int = StrainOptions.window
         v[bad] = np.nan
     point_valid = np.isfinite(u) & np.isfinite(v)
     min_valid = math.ceil(min_valid_fraction * window * window - 1e-9)
+    ny, nx = u.shape[-2:]
+    if min(window, ny) * min(window, nx) < min_valid:
+        raise ValueError(f"strain window of {window} x {window} points needs {min_valid} valid "
+                         f"points (min_valid_fraction {min_valid_fraction}), but the DIC grid "
+                         f"has only {ny} x {nx} points, so no window could hold them and every "
+                         f"strain would be NaN; use a smaller window (strain.window_points)")
     fit = displacement_gradients(u, v, step_x=step_x, step_y=step_y, window=window,
                                  min_valid=min_valid)
     exx, eyy, exy = strain_from_gradients(fit.ux, fit.uy, fit.vx, fit.vy, measure)

@@ -72,7 +72,7 @@ def displacement_gradients(u: np.ndarray, v: np.ndarray, *, step_x: float, step_
     step_x, step_y : float
         Grid spacing along columns and rows [px].
     window : int
-        Odd number of grid points per side of the fitting window (paper: 9).
+        Grid points along each edge of the square fitting window, odd (N x N; paper: 9).
     min_valid : int, optional
         Minimum count of valid points in a window (default: half the window, rounded up;
         never fewer than 3).

@@ -19,7 +19,8 @@ class StrainOptions(Options):
 
     SECTION: ClassVar[str] = "strain"
     window_points: int = option(9, unit="1", minimum=3, odd=True,
-                                doc="Local affine strain fit window, points per side (paper: 9)")
+                                doc="Local affine strain fit window: N x N grid points, N odd "
+                                    "(paper: 9)")
     measure: StrainMeasure = option(StrainMeasure.SMALL, unit="", doc="Strain measure")
     min_valid_fraction: float = option(0.5, unit="1", exclusive_minimum=0, maximum=1,
                                        doc="Fraction of the strain window that must hold valid "

@@ -486,3 +486,61 @@ def test_manifest_missing_named(tmp_path):
     with pytest.raises(ManifestError) as info:
         load_manifest(f)
     assert str(info.value).startswith(f"{f}/manifest.yaml: missing; expected a manifest.yaml")
+
+
+def test_quoted_decimal_commas_in_a_comma_separated_log_are_refused(tmp_path):
+    """A German-locale export with ',' between fields and decimal commas inside quotes:
+    '"0,200"' is not 200 with a thousands separator (no grouped number starts with 0)."""
+    f = folder(tmp_path)
+    rows = [",".join('"' + c.strip('"').replace(".", ",") + '"' for c in r.split(","))
+            for r in good_rows()]
+    path = write_log(f, rows)
+    with pytest.raises(ValueError) as info:
+        read_load_log(path)
+    assert str(info.value) == (f"{path}: line 5: column 'Time': '0,000' has a decimal comma, but "
+                               f"the numbers of this file are read with decimal separator '.'; "
+                               f"expected decimal points in a comma-separated file, or decimal "
+                               f"commas with a ';' or tab delimiter")
+    rows = good_rows()  # a real thousands separator in quotes is still read as one
+    rows[10] = rows[10].rsplit(",", 1)[0] + ',"1,060.5"'
+    assert read_load_log(write_log(f, rows))["load_N"].iloc[10] == 1060.5
+
+
+def test_a_comma_in_a_text_column_does_not_make_the_numbers_decimal_comma(tmp_path):
+    f = folder(tmp_path)
+    head = ["Sample label;S50;", "", "Time;Extension;Load;Note", "(s);(mm);(N);"]
+    t = np.round(np.linspace(0, 6, 60), 3)
+    rows = [f"{a:.3f};{0.1 * a:.5f};{0.2 * a:.4f};" + ("unload, end" if k == 57 else "")
+            for k, a in enumerate(t)]
+    (f / "load.csv").write_text("\n".join(head + rows) + "\n", encoding="utf-8")
+    log = read_load_log(f / "load.csv")
+    np.testing.assert_allclose(log["time_s"], t)
+    np.testing.assert_allclose(log["load_N"], np.round(0.2 * t, 4))
+
+
+def test_two_data_tables_with_one_header_are_refused(tmp_path):
+    """A multi-specimen export (or a run restarted into the same file): the reader must not
+    keep the last table and file the first as metadata."""
+    f = folder(tmp_path)
+    rows = good_rows()
+    path = write_log(f, rows + ["", "Specimen,2", "", "Time,Extension,Load", "(s),(mm),(N)"] + rows)
+    with pytest.raises(ValueError) as info:
+        read_load_log(path)
+    assert str(info.value) == (f"{path}: line 3 and line {4 + len(rows) + 4}: two data tables with "
+                               f"the same header 'Time, Extension, Load'; expected one table per "
+                               f"file (a multi-specimen export or a restarted run: keep only this "
+                               f"test's table)")
+
+
+def test_a_manifest_symlinked_outside_the_folder_is_not_read(tmp_path):
+    f = folder(tmp_path)
+    elsewhere = tmp_path / "elsewhere" / "manifest.yaml"
+    elsewhere.parent.mkdir()
+    text = (f / "manifest.yaml").read_text().replace("test_id: T01", f"test_id: {SECRET}")
+    elsewhere.write_text(text)
+    (f / "manifest.yaml").unlink()
+    (f / "manifest.yaml").symlink_to(elsewhere)
+    msg = ingest_error(f, tmp_path)
+    assert msg == (f"{f}/manifest.yaml: a symbolic link leading outside the test folder {f}; "
+                   f"expected the test's own manifest inside the folder (copy it in)")
+    assert SECRET not in msg

@@ -16,7 +16,7 @@ from typing import Any, Mapping
 import jsonschema
 import yaml
 
-from vppdic.io.paths import PathError, check_pattern, confined, inside_all
+from vppdic.io.paths import PathError, check_pattern, confined, inside, inside_all
 from vppdic.io.yamlsafe import YamlError, load_yaml_strict, non_finite_fields
 from vppdic.resources import schema_path
 from vppdic.units import ATMOSPHERE_KPA
@@ -221,6 +221,10 @@ def load_manifest(test_dir: str | Path, *, folder_name: str | None = None) -> di
     if not path.is_file():
         raise ManifestError(f"{path}: missing; expected a manifest.yaml in the test folder "
                             f"(see docs/raw-data.md)")
+    if not inside(Path(test_dir), path):  # checked before a byte of it is read or quoted
+        raise ManifestError(f"{path}: a symbolic link leading outside the test folder "
+                            f"{test_dir}; expected the test's own manifest inside the folder "
+                            f"(copy it in)")
     mapping = validate_manifest(read_manifest_mapping(path), source=path)
     check_paths(mapping, test_dir, source=path)
     if folder_name is not None and mapping["test_id"] != folder_name:

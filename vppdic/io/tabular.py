@@ -24,6 +24,7 @@ NAN_TEXTS = frozenset({"", "nan", "NaN", "NAN", "-nan", "n/a", "N/A", "NA", "-",
 
 _UNIT_CELL = re.compile(r"^\s*[\(\[]\s*(?P<unit>[^\)\]]*?)\s*[\)\]]\s*$")
 _INLINE_UNIT = re.compile(r"^(?P<name>.*?)\s*[\(\[]\s*(?P<unit>[^\)\]]*?)\s*[\)\]]\s*$")
+_COMMA_NUMBER = re.compile(r"[+-]?[\d.]*\d,\d+(?:[eE][+-]?\d+)?")
 _SPACES = re.compile(r"[\s\u00a0\u202f']")
 
 
@@ -271,7 +272,10 @@ def locate_table(path: str | Path, *, encoding: str | None = None) -> Table:
     cells = [[c.strip() for c in r] for r in rows]
     nonblank = [(i, r) for i, r in enumerate(cells) if any(r)]
     data_cells = [c for _, r in nonblank[-50:] for c in r if c]
-    decimal = "," if delim != "," and any("," in c for c in data_cells) else "."
+    # the decimal separator is read from cells that are numbers, not from free text
+    # ("unload, end" in a notes column says nothing about how the numbers are written)
+    decimal = ("," if delim != "," and any(_COMMA_NUMBER.fullmatch(_SPACES.sub("", c))
+                                          for c in data_cells) else ".")
 
     def is_text_row(r):
         filled = [c for c in r if c]
@@ -311,12 +315,32 @@ def locate_table(path: str | Path, *, encoding: str | None = None) -> Table:
             if m:
                 units[j] = m.group("unit")
         first += 1
+    _refuse_second_table(path, nonblank, header, hrow, is_numeric_row)
     n = len(names)
     data = [(i, r if len(r) == n else _check_width(path, i + 1, r, n, hi + 1, delim))
             for i, r in nonblank[first:]]
     return Table(path=path, encoding=used, delimiter=delim, decimal=decimal, header_line=hi + 1,
                  names=names, units=units, rows=[r for _, r in data],
                  row_lines=[i + 1 for i, _ in data], pre_rows=[(i + 1, r) for i, r in nonblank[:header]])
+
+
+def _refuse_second_table(path: Path, nonblank, header: int, hrow: list[str],
+                         is_numeric_row) -> None:
+    """An earlier row with the chosen header's column names, followed by numbers, is a second
+    data table (two specimens, or a run restarted into the same file): which one belongs to
+    the test is not for the reader to guess. A results table before the data (other names)
+    is skipped as the module docstring says."""
+    names = [c.casefold() for c in hrow]
+    for k in range(header):
+        i, r = nonblank[k]
+        if [c.casefold() for c in _trim_trailing(r)] != names:
+            continue
+        nxt = [row for _, row in nonblank[k + 1:k + 3]]
+        if any(is_numeric_row(row) for row in nxt):
+            raise LogFormatError(
+                f"{path}: line {i + 1} and line {nonblank[header][0] + 1}: two data tables with "
+                f"the same header {', '.join(hrow)!r}; expected one table per file (a "
+                f"multi-specimen export or a restarted run: keep only this test's table)")
 
 
 def parse_column(table: Table, j: int) -> np.ndarray:
@@ -339,12 +363,22 @@ def parse_column(table: Table, j: int) -> np.ndarray:
     grouped = raw.str.replace(_SPACES, group, regex=True)
     has_group = grouped.str.contains(group, regex=False)
     if has_group.any():
-        pat = (r"[+-]?\d{1,3}(?:\.\d{3})+(?:,\d*)?" if group == "." else
-               r"[+-]?\d{1,3}(?:,\d{3})+(?:\.\d*)?(?:[eE][+-]?\d+)?")
+        # the first group of a grouped number never is 0: "0,200" is a decimal comma
+        pat = (r"[+-]?[1-9]\d{0,2}(?:\.\d{3})+(?:,\d*)?" if group == "." else
+               r"[+-]?[1-9]\d{0,2}(?:,\d{3})+(?:\.\d*)?(?:[eE][+-]?\d+)?")
         digits_only = grouped.str.fullmatch(r"[+-]?[\d.,]+(?:[eE][+-]?\d+)?")
         wrong = has_group & digits_only & ~grouped.str.fullmatch(pat)
         if wrong.any():
             k = int(np.flatnonzero(wrong.to_numpy())[0])
+            if re.match(r"[+-]?0[.,]", grouped[k]):  # "0,200": no grouped number starts so
+                mark, rule = (("a decimal comma", "decimal points in a comma-separated file, or "
+                               "decimal commas with a ';' or tab delimiter") if group == "," else
+                              ("a decimal point", "decimal commas throughout, as in the rest of "
+                               "the file"))
+                raise LogFormatError(
+                    f"{table.path}: line {table.row_lines[k]}: column {name!r}: {cells[k]!r} "
+                    f"has {mark}, but the numbers of this file are read with decimal "
+                    f"separator {table.decimal!r}; expected {rule}")
             raise LogFormatError(f"{table.path}: line {table.row_lines[k]}: column {name!r}: "
                                  f"{cells[k]!r} has digit grouping that is not in threes; "
                                  f"expected a number like "

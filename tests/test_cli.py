@@ -69,3 +69,17 @@ def test_the_first_dic_run_says_it_compiles_the_kernels(tmp_path, monkeypatch, c
         monkeypatch.setattr(kc, "cached_files", lambda cached=cached: cached)
         assert main(["dic", "--config", "", "in.nc", str(tmp_path / "out.nc")]) == 0
         assert ("numba compiles them on this first run" in capsys.readouterr().err) is says
+
+
+def test_thread_and_worker_counts_below_one_are_refused_by_name(capsys):
+    import pytest
+
+    from vppdic.cli import main
+
+    for argv, option in [(["ingest", "T", "o.nc", "--hash-workers", "-3"], "--hash-workers"),
+                         (["synth", "demo-S50-91kPa", "--threads", "0"], "--threads"),
+                         (["dic", "i.nc", "o.nc", "--threads", "0"], "--threads")]:
+        with pytest.raises(SystemExit) as exit_:
+            main(argv)
+        assert exit_.value.code == 2
+        assert f"argument {option}: expected a whole number >= 1" in capsys.readouterr().err

@@ -544,3 +544,72 @@ def test_a_manifest_symlinked_outside_the_folder_is_not_read(tmp_path):
     assert msg == (f"{f}/manifest.yaml: a symbolic link leading outside the test folder {f}; "
                    f"expected the test's own manifest inside the folder (copy it in)")
     assert SECRET not in msg
+
+
+def test_dropped_rows_of_every_log_are_counted_in_the_ingest_file(tmp_path):
+    f = folder(tmp_path)
+    lines = (f / "pressure.csv").read_text().splitlines()
+    lines[3] = lines[3].split(",")[0] + ","
+    lines[5] = lines[5].split(",")[0] + ",NaN"
+    (f / "pressure.csv").write_text("\n".join(lines) + "\n")
+    a = ingest_attrs(f, tmp_path)
+    assert (a["load_log_dropped_rows"], a["pressure_log_dropped_rows"],
+            a["videogauge_dropped_rows"]) == (0, 2, 0)
+
+
+@pytest.mark.parametrize("cut", ["stopped", "ms_header"])
+def test_a_pressure_log_that_misses_the_test_is_warned(tmp_path, cut):
+    f = folder(tmp_path, n_frames=4)
+    lines = (f / "pressure.csv").read_text().splitlines()
+    if cut == "stopped":  # the logger stopped after 1 s of a 3 s test
+        lines = lines[:4]
+    else:  # 'Time (ms)' over values in seconds: the log seems to end after 4.5 ms
+        lines[0] = "Time (ms),Vacuum (kPa)"
+    (f / "pressure.csv").write_text("\n".join(lines) + "\n")
+    warnings = json.loads(ingest_attrs(f, tmp_path)["plausibility_warnings_json"])
+    assert [w["code"] for w in warnings] == ["pressure_coverage"]
+    assert warnings[0]["message"].startswith(f"{f}/pressure.csv: the pressure log covers ")
+    assert "the frames span 0 .. 3 s" in warnings[0]["message"]
+
+
+def test_nul_bytes_in_a_log_are_named_briefly(tmp_path):
+    f = folder(tmp_path)
+    text = (f / "load.csv").read_text()
+    (f / "load.csv").write_text(text[:200] + "\x00" * 100 + text[200:])
+    msg = ingest_error(f, tmp_path)
+    assert "contains NUL bytes (binary content, 100 of them)" in msg and len(msg) < 300
+
+
+def test_too_many_frames_name_the_likely_extras(tmp_path):
+    f = folder(tmp_path, n_frames=4)
+    (f / "images" / "frame_1 - Copy.tif").write_bytes((f / "images" / "frame_1.tif").read_bytes())
+    msg = ingest_error(f, tmp_path)
+    assert msg.endswith("found 5 files matching '*.tif'; expected 4 (manifest images.count) "
+                        "(named unlike the others: frame_1 - Copy.tif)")
+    (f / "images" / "frame_1 - Copy.tif").unlink()
+    (f / "images" / "frame_4.tif").write_bytes((f / "images" / "frame_1.tif").read_bytes())
+    assert ingest_error(f, tmp_path).endswith("(past the first 4 in order: frame_4.tif)")
+
+
+def test_a_gap_in_the_pressure_log_is_warned_but_slow_sampling_is_not(tmp_path):
+    from vppdic.io.plausibility import pressure_coverage_warnings
+
+    frames = np.arange(0.0, 541.0)
+    assert pressure_coverage_warnings(np.arange(0.0, 545.0, 30.0), frames, source="p") == []
+    t = np.concatenate([np.arange(0.0, 20.0), np.arange(520.0, 545.0)])
+    (w,) = pressure_coverage_warnings(t, frames, source="p")
+    assert w["message"].startswith("p: the pressure log has a gap of 501 s; the frames span "
+                                   "0 .. 540 s")
+
+
+def test_a_footer_line_after_the_data_is_not_taken_for_the_header(tmp_path, caplog):
+    f = folder(tmp_path)
+    rows = good_rows()
+    path = write_log(f, rows + ["End of test,2024-03-12 10:22"])
+    with caplog.at_level("WARNING"):
+        log = read_load_log(path)
+    assert len(log) == len(rows) and log["time_s"].iloc[-1] == 6.0
+    assert (f"1 line(s) of text after the data ignored as a footer (line {4 + len(rows) + 1}: "
+            f"'End of test,2024-03-12 10:22')") in caplog.text
+    with pytest.raises(ValueError, match=r"no data rows"):  # a header alone is still an error
+        read_load_log(write_log(f, []))

@@ -93,3 +93,30 @@ def test_video_gauge_reader(tmp_path):
         read_video_gauge(path, spec)
     assert str(info.value) == (f"{path}: line 1: no column 'Bottom strain' (manifest "
                                "video_gauge.lines.0.column); the header has: 'Time', 'Top strain', 'Other'")
+
+
+def test_a_video_gauge_header_unit_must_agree_with_the_manifest(tmp_path, caplog):
+    from vppdic.io import read_video_gauge
+
+    spec = {"file": "vg.csv", "time_column": "Time (s)", "strain_unit": "1",
+            "lines": [{"name": "top", "column": "Top strain", "y_mm": 15.0, "x_from_mm": -40.0,
+                       "x_to_mm": 40.0}]}
+    path = write(tmp_path, "Time (s),Top strain (%)\n0,0\n1,-0.5\n2,\n3,-1.5\n", name="vg.csv")
+    with pytest.raises(ValueError) as info:
+        read_video_gauge(path, spec)
+    assert str(info.value) == (f"{path}: line 1: column 'Top strain': the header gives the unit "
+                               f"'%' but the manifest's video_gauge.strain_unit is '1' "
+                               f"(video_gauge.lines.0.column); expected them to agree (set "
+                               f"strain_unit: '%' if the header is right)")
+    spec["strain_unit"] = "%"
+    with caplog.at_level("WARNING"):
+        df = read_video_gauge(path, spec)
+    np.testing.assert_allclose(df["top"], [0, -5e-3, -1.5e-2], rtol=1e-15)
+    assert df.attrs["dropped_lines"] == [4]
+    assert "dropped 1 row(s) with an empty/NaN value (lines 4)" in caplog.text
+    path = write(tmp_path, "Time (s),Top strain (mV)\n0,0\n1,2\n", name="vg2.csv")
+    with pytest.raises(ValueError, match=r"column 'Top strain': unknown strain unit 'mV'"):
+        read_video_gauge(path, spec)
+    path = write(tmp_path, "Time (s),Top strain (\u00b5\u03b5)\n0,0\n1,-500\n", name="vg3.csv")
+    np.testing.assert_allclose(read_video_gauge(path, dict(spec, strain_unit="ustrain"))["top"],
+                               [0, -5e-4], rtol=1e-15)

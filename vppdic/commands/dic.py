@@ -1,6 +1,7 @@
 """``vppdic dic INGEST.nc OUT.nc [--threads N] [--config YAML] [--frames A B]``."""
 from __future__ import annotations
 
+from vppdic.commands import positive_int
 from vppdic.config import DicConfig
 from vppdic.io.config_file import config_help, config_section
 
@@ -26,7 +27,8 @@ def register(sub) -> None:
     p = sub.add_parser("dic", help="subset DIC (IC-GN, ZNSSD, affine, cubic B-spline) of a test")
     p.add_argument("ingest_nc", metavar="INGEST.nc", help="results/ingest/<test>.nc")
     p.add_argument("out_nc", metavar="OUT.nc", help="output DIC netCDF (written atomically)")
-    p.add_argument("--threads", type=int, default=None, help="threads (numba + OpenCV)")
+    p.add_argument("--threads", type=positive_int, default=None,
+                   help="threads (numba + OpenCV; default: all cores)")
     p.add_argument("--config", default=None, help=config_help("dic"))
     p.add_argument("--frames", type=int, nargs=2, metavar=("START", "STOP"), default=None,
                    help="only frames START..STOP-1 (chunk of a test)")

@@ -1,6 +1,7 @@
 """``vppdic ingest TEST_DIR OUT.nc``: validate and synchronise one raw-layout test folder."""
 from __future__ import annotations
 
+from vppdic.commands import positive_int
 from vppdic.config import IngestConfig
 from vppdic.io.config_file import config_help, config_section
 
@@ -30,5 +31,6 @@ def register(sub) -> None:
     p.add_argument("test_dir", metavar="TEST_DIR", help="raw-layout folder with manifest.yaml")
     p.add_argument("out_nc", metavar="OUT.nc", help="output netCDF (written atomically)")
     p.add_argument("--config", default=None, help=config_help("ingest"))
-    p.add_argument("--hash-workers", type=int, default=2, help="threads for sha256 [threads]")
+    p.add_argument("--hash-workers", type=positive_int, default=2,
+                   help="threads hashing the frames (sha256) [2]")
     p.set_defaults(func=_run)

@@ -4,6 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from vppdic import resources
+from vppdic.commands import positive_int
 
 
 def _run(args) -> int:
@@ -29,5 +30,5 @@ def register(sub) -> None:
     p.add_argument("scene", help="scene YAML, or the name of a shipped scene (vppdic/scenes), "
                                   "e.g. demo-S50-91kPa")
     p.add_argument("--out", help="output folder (default results/synthetic/<scene>)")
-    p.add_argument("--threads", type=int, default=1, help="render threads (numba) [1]")
+    p.add_argument("--threads", type=positive_int, default=1, help="render threads (numba) [1]")
     p.set_defaults(func=_run)

@@ -56,6 +56,8 @@ def list_frames(folder: str | Path, pattern: str, count: int | None = None) -> l
         if nums and len(files) < count:
             missing = sorted(set(range(min(nums), min(nums) + count)) - set(nums))[:10]
             gap = f" (missing frame numbers: {', '.join(map(str, missing))})" if missing else ""
+        elif len(files) > count:
+            gap = _extra_frames(files, count)
         hidden = hidden_matches(folder, pattern)
         also = (f"; hidden files are not frames and were left out: {', '.join(hidden[:5])}"
                 if hidden else "")
@@ -64,6 +66,22 @@ def list_frames(folder: str | Path, pattern: str, count: int | None = None) -> l
     if not files:
         raise ImageError(f"{folder}: no files match {pattern!r}; expected the image sequence")
     return files
+
+
+def _extra_frames(files: list[Path], count: int) -> str:
+    """Which of too many matching files are the likely extras: names not shaped like the
+    others (``frame_0003 - Copy.tif``), then numbers past the first ``count``."""
+    shapes = [re.sub(r"\d+", "#", p.name) for p in files]
+    common = max(set(shapes), key=shapes.count)
+    odd = [p.name for p, s in zip(files, shapes) if s != common]
+    regular = [p for p, s in zip(files, shapes) if s == common]
+    past = [p.name for p in regular[count:]] if len(regular) > count else []
+    parts = []
+    if odd:
+        parts.append(f"named unlike the others: {', '.join(odd[:5])}")
+    if past:
+        parts.append(f"past the first {count} in order: {', '.join(past[:5])}")
+    return f" ({'; '.join(parts)})" if parts else ""
 
 
 def hidden_matches(folder: str | Path, pattern: str) -> list[str]:

@@ -15,6 +15,11 @@ the report shows per test. A warning is ``{"code": ..., "message": ...}``; the c
 ``pressure_drift``
     The logged vacuum during loading spans more than the band (the bag leaked or the pump
     stopped during the test: the stiffness is not that of one vacuum level).
+``pressure_coverage``
+    The pressure log covers less than 90 % of the frames' time span, or has a gap longer
+    than 10 % of it and than five of its own sampling intervals: the vacuum checks above see only part of the test (a logger started
+    late or stopped early, or a time unit in the header that is not the one of the values,
+    e.g. ``Time (ms)`` over seconds).
 ``stiffness_range``
     The initial flexural stiffness estimated from the log, EI = k a^2 (3L - 4a) / 12 with
     k the initial slope of total load over load-point displacement (four-point bending,
@@ -66,6 +71,34 @@ def pressure_warnings(pressure_time_s, pressure_kPa, window_s: tuple[float, floa
                       f"{last:.1f} kPa, range {lo:.1f}..{hi:.1f}; band {band_kPa:g} kPa, "
                       f"ingest.pressure_band_kPa): the test did not hold one vacuum level"))
     return out
+
+
+def pressure_coverage_warnings(pressure_time_s, frame_time_s, *, source: str,
+                               min_fraction: float = 0.9,
+                               max_gap_fraction: float = 0.1) -> list[Warning_]:
+    """``pressure_coverage`` when the log misses part of the frames' span (module docstring)."""
+    t = np.asarray(pressure_time_s, float)
+    f = np.asarray(frame_time_s, float)
+    if t.size == 0 or f.size < 2 or not f[-1] > f[0]:
+        return []
+    a, b = float(f[0]), float(f[-1])
+    span = b - a
+    covered = max(0.0, min(b, float(t[-1])) - max(a, float(t[0])))
+    inside = np.concatenate([[max(a, float(t[0]))], t[(t > a) & (t < b)], [min(b, float(t[-1]))]])
+    gap = float(np.max(np.diff(inside))) if covered > 0 else span
+    spacing = float(np.median(np.diff(t))) if t.size >= 2 else span
+    problems = []
+    if covered < min_fraction * span:
+        problems.append(f"covers {covered / span:.0%} of the frames' span ({t[0]:g} .. "
+                        f"{t[-1]:g} s)")
+    elif gap > max_gap_fraction * span and gap > 5.0 * spacing:  # a gap, not the sampling
+        problems.append(f"has a gap of {gap:g} s")
+    if not problems:
+        return []
+    return [_w("pressure_coverage",
+               f"{source}: the pressure log {problems[0]}; the frames span {a:g} .. {b:g} s, so "
+               f"the vacuum checks see only part of the test (check that the logger ran "
+               f"through the test and the time unit of its header)")]
 
 
 def initial_stiffness_Nmm2(displacement_mm, load_N, *, support_span_mm: float,

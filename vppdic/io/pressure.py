@@ -72,7 +72,10 @@ def read_pressure_log(path: str | Path, *, quantity: str = "kPa", slope_kPa_per_
         raise LogFormatError(f"{table.path}: all {bad.size} data rows have empty/NaN values; "
                              f"the pressure log is empty")
     if bad.any():
-        log.warning("%s: dropped %d row(s) with an empty/NaN value", table.path, int(bad.sum()))
+        dropped = lines[bad].tolist()
+        log.warning("%s: dropped %d row(s) with an empty/NaN value (lines %s)", table.path,
+                    len(dropped),
+                    ", ".join(map(str, dropped[:10])) + (" ..." if len(dropped) > 10 else ""))
     t, p, kept = t[~bad], p[~bad], lines[~bad]
     check_time(table.path, t, kept.tolist())
     out = np.flatnonzero((p < -NOISE_KPA) | (p > ATMOSPHERE_KPA))
@@ -85,5 +88,5 @@ def read_pressure_log(path: str | Path, *, quantity: str = "kPa", slope_kPa_per_
     df.attrs.update({"source": str(table.path), "quantity": quantity,
                      "source_columns": {"time": table.names[jt], "pressure": table.names[jp]},
                      "source_units": {"time": table.units[jt], "pressure": table.units[jp]},
-                     "dropped_rows": int(bad.sum())})
+                     "dropped_rows": int(bad.sum()), "dropped_lines": lines[bad].tolist()})
     return df

@@ -10,6 +10,7 @@ raw data is skipped. Line numbers in messages are 1-based lines of the file.
 from __future__ import annotations
 
 import csv
+import logging
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,6 +27,9 @@ _UNIT_CELL = re.compile(r"^\s*[\(\[]\s*(?P<unit>[^\)\]]*?)\s*[\)\]]\s*$")
 _INLINE_UNIT = re.compile(r"^(?P<name>.*?)\s*[\(\[]\s*(?P<unit>[^\)\]]*?)\s*[\)\]]\s*$")
 _COMMA_NUMBER = re.compile(r"[+-]?[\d.]*\d,\d+(?:[eE][+-]?\d+)?")
 _SPACES = re.compile(r"[\s\u00a0\u202f']")
+
+
+log = logging.getLogger(__name__)
 
 
 class LogFormatError(ValueError):
@@ -103,6 +107,10 @@ def _check_decoded(path: Path, text: str, encoding: str) -> None:
     """Reject decoded text with U+FFFD, C1 controls or mojibake (see :func:`decode_text`)."""
     utf = encoding.lower().replace("-", "").replace("_", "").startswith("utf")
     for lineno, line in enumerate(text.splitlines(), start=1):
+        if "\x00" in line:  # a block of NULs: a copy cut off or a disk error, never text
+            raise LogFormatError(f"{path}: line {lineno}: contains NUL bytes (binary content, "
+                                 f"{line.count(chr(0))} of them); expected a text export (the "
+                                 f"file is damaged: copy it again from the lab PC)")
         if "\ufffd" in line:
             raise LogFormatError(f"{path}: line {lineno}: contains U+FFFD replacement characters "
                                  f"({line.strip()[:60]!r}): the file was damaged by an earlier "
@@ -289,17 +297,23 @@ def locate_table(path: str | Path, *, encoding: str | None = None) -> Table:
         filled = [c for c in r if c]
         return bool(filled) and sum(_numeric_like(c, decimal) for c in filled) >= len(filled) / 2
 
-    header = None
-    for k in range(len(nonblank) - 1, -1, -1):
-        i, r = nonblank[k]
-        if not is_text_row(r) or is_unit_row(r):
-            continue
-        nxt = nonblank[k + 1][1] if k + 1 < len(nonblank) else None
-        if nxt is not None and is_unit_row(nxt):
-            nxt = nonblank[k + 2][1] if k + 2 < len(nonblank) else None
-        if nxt is None or is_numeric_row(nxt):
-            header = k
-            break
+    def find_header(allow_last: bool):
+        for k in range(len(nonblank) - 1, -1, -1):
+            i, r = nonblank[k]
+            if not is_text_row(r) or is_unit_row(r):
+                continue
+            nxt = nonblank[k + 1][1] if k + 1 < len(nonblank) else None
+            if nxt is not None and is_unit_row(nxt):
+                nxt = nonblank[k + 2][1] if k + 2 < len(nonblank) else None
+            if (nxt is None and allow_last) or (nxt is not None and is_numeric_row(nxt)):
+                return k
+        return None
+
+    # a header with data under it; a footer line after the data ("End of test,<date>") is
+    # no header. Only a file without any data falls back to its last text row (an error below)
+    header = find_header(False)
+    if header is None:
+        header = find_header(True)
     if header is None:
         raise LogFormatError(f"{path}: no header row found; expected a row of column names "
                              f"(e.g. 'Time,Extension,Load') followed by numeric data rows")
@@ -316,9 +330,16 @@ def locate_table(path: str | Path, *, encoding: str | None = None) -> Table:
                 units[j] = m.group("unit")
         first += 1
     _refuse_second_table(path, nonblank, header, hrow, is_numeric_row)
+    body = nonblank[first:]
+    footer = []
+    while body and not any(_numeric_like(c, decimal) for c in body[-1][1] if c):
+        footer.insert(0, body.pop())  # trailing text lines: a footer, not data
+    if footer:
+        log.warning("%s: %d line(s) of text after the data ignored as a footer (line %d: %r)",
+                    path, len(footer), footer[0][0] + 1, delim.join(footer[0][1])[:60])
     n = len(names)
     data = [(i, r if len(r) == n else _check_width(path, i + 1, r, n, hi + 1, delim))
-            for i, r in nonblank[first:]]
+            for i, r in body]
     return Table(path=path, encoding=used, delimiter=delim, decimal=decimal, header_line=hi + 1,
                  names=names, units=units, rows=[r for _, r in data],
                  row_lines=[i + 1 for i, _ in data], pre_rows=[(i + 1, r) for i, r in nonblank[:header]])

@@ -148,6 +148,9 @@ def build_dataset(test_dir: Path, manifest: dict[str, Any], frames: list[Path], 
         "origin_y_px": float(manifest["specimen_origin_px"]["y_px"]),
         "image_shape_json": json.dumps(list(info.shape)), "bit_depth": int(info.bit_depth),
         "load_log_dropped_rows": int(load_df.attrs.get("dropped_rows", 0)),
+        "pressure_log_dropped_rows": int(pressure_df.attrs.get("dropped_rows", 0)),
+        "videogauge_dropped_rows": (int(vg_df.attrs.get("dropped_rows", 0))
+                                    if vg_df is not None else 0),
         "load_log_source_units_json": json.dumps(load_df.attrs.get("source_units", {})),
         "load_log_metadata_json": json.dumps(load_df.attrs.get("metadata", {})),
         "load_log_signs_json": json.dumps(load_df.attrs.get("signs", {"displacement": 1.0, "load": 1.0})),
@@ -172,7 +175,8 @@ def orient_load_log(load_df):
 
 
 def plausibility_warnings(test_dir: Path, manifest: dict[str, Any], load_df, pressure_df,
-                          cfg: IngestConfig, hidden: list[str]) -> list[dict]:
+                          cfg: IngestConfig, hidden: list[str],
+                          frame_time_s=None) -> list[dict]:
     """Every warning of :mod:`vppdic.io.plausibility` for one (oriented) test, plus hidden files."""
     out: list[dict] = []
     if hidden:
@@ -196,6 +200,10 @@ def plausibility_warnings(test_dir: Path, manifest: dict[str, Any], load_df, pre
                                                  load_span_mm=g["load_span_mm"])
         out += plausibility.stiffness_warnings(ei, (cfg.stiffness_min_Nmm2, cfg.stiffness_max_Nmm2),
                                                units=load_df.attrs.get("source_units", {}), source=ll)
+    if frame_time_s is not None:
+        out += plausibility.pressure_coverage_warnings(
+            pressure_df["time_s"].to_numpy(), frame_time_s,
+            source=str(test_dir / manifest["pressure_log"]["file"]))
     for w in out:
         log.warning("%s", w["message"])
     return out
@@ -320,7 +328,8 @@ def ingest_test(test_dir: str | Path, out_nc: str | Path, *, config: IngestConfi
     if "video_gauge" in manifest:
         raw_files["video_gauge"] = _file_in(test_dir, manifest["video_gauge"]["file"], "video_gauge.file")
         vg_df = read_video_gauge(raw_files["video_gauge"], manifest["video_gauge"])
-    warnings = plausibility_warnings(test_dir, manifest, load_df, pressure_df, cfg, hidden)
+    warnings = plausibility_warnings(test_dir, manifest, load_df, pressure_df, cfg, hidden,
+                                     frame_time_s=ft)
     t_checked = time.perf_counter()
 
     hashes = hash_files(frames, workers=hash_workers, progress=len(frames) > 50)

@@ -83,3 +83,20 @@ def test_thread_and_worker_counts_below_one_are_refused_by_name(capsys):
             main(argv)
         assert exit_.value.code == 2
         assert f"argument {option}: expected a whole number >= 1" in capsys.readouterr().err
+
+
+def test_report_writes_under_the_results_folder_it_reads(tmp_path, monkeypatch, capsys):
+    import vppdic.stages.report as report_stage
+    from vppdic.cli import main
+
+    seen = {}
+
+    def fake_report(ingest, models, stiffness, profiles, out, *, figures_dir, **_):
+        seen.update(ingest=ingest, out=out, figures=figures_dir)
+
+    monkeypatch.setattr(report_stage, "run_report", fake_report)
+    assert main(["report", "--config", "", "T1", "--results", str(tmp_path / "res")]) == 0
+    assert seen == {"ingest": [f"{tmp_path}/res/ingest/T1.nc"],
+                    "out": f"{tmp_path}/res/report/table_vi.h5",
+                    "figures": f"{tmp_path}/res/figures"}
+    assert capsys.readouterr().out.strip() == f"{tmp_path}/res/report/table_vi.h5"

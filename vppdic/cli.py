@@ -22,8 +22,8 @@ import vppdic.commands
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="vppdic",
-        description="Four-point bending of vacuum-packed particle beams: ingest, synth, DIC, "
-                    "strain, stiffness, models, report, bench.")
+        description="Four-point bending of vacuum-packed particle beams: synth, ingest, dic, "
+                    "strain, profiles, stiffness, models, compare, report, config, bench.")
     parser.add_argument("--version", action="version", version=f"vppdic {vppdic.__version__}")
     parser.add_argument("-v", "--verbose", action="count", default=0,
                         help="more log output (-v info, -vv debug)")

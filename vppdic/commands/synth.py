@@ -29,6 +29,9 @@ def register(sub) -> None:
                                      "manifest, truth.nc) into a raw-layout folder")
     p.add_argument("scene", help="scene YAML, or the name of a shipped scene (vppdic/scenes), "
                                   "e.g. demo-S50-91kPa")
-    p.add_argument("--out", help="output folder (default results/synthetic/<scene>)")
+    p.add_argument("--out", help="output folder (default results/synthetic/<scene>); name it "
+                                 "after the scene's test_id (the scene name for the shipped "
+                                 "ones), as vppdic ingest requires a folder named after its "
+                                 "test")
     p.add_argument("--threads", type=positive_int, default=1, help="render threads (numba) [1]")
     p.set_defaults(func=_run)

@@ -25,8 +25,10 @@ CARDS_DIR = resources.cards_dir()
 
 def _read(path: Path) -> dict:
     if not path.is_file():
-        raise ValueError(f"parameter card {path} not found; pass cards_dir= the folder holding "
-                         f"vppb.yaml and beams.yaml (default: the cards shipped in vppdic/cards/)")
+        raise ValueError(f"parameter card {path} not found; expected the folder holding "
+                         f"vppb.yaml, beams.yaml and jcp.yaml (--cards-dir / --cards, "
+                         f"campaign.cards_dir or cards_dir=; default: the cards shipped in "
+                         f"vppdic/cards/)")
     with open(path, encoding="utf-8") as fh:
         data = yaml.safe_load(fh)
     if not isinstance(data, dict):

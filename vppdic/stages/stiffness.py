@@ -116,7 +116,8 @@ def run_stiffness(ingest_nc, profiles_nc, out_nc, *, config: StiffnessConfig) ->
                                   min_frames=config.mk_min_frames)
         inputs.append(profiles_nc)
     else:
-        log.warning("no profiles file %s: moment-curvature EI is NaN + TOO_FEW_POINTS", profiles_nc)
+        what = f"profiles file {profiles_nc} not found" if profiles_nc else "no profiles file given"
+        log.warning("%s: moment-curvature EI is NaN + TOO_FEW_POINTS", what)
         m = k = np.zeros(0)
         mk = _nan_result(Status.TOO_FEW_POINTS, "no profiles file")
     variables = {**result_variables(ld, "ld"), **result_variables(mk, "mk")}

@@ -120,7 +120,8 @@ def test_cli_commands_match_stage(stage_files, tmp_path):
 def test_edge_subsets_crossing_the_face_are_masked():
     """Rows whose 25 px subsets reach past +-h/2 see the background: corrupt them and check
     that they are masked (exact kinematics back) and that without the mask they would bias."""
-    from vppdic.stages.strain import compute_profiles, mask_off_face
+    from vppdic.stages.strain import compute_profiles
+    from vppdic.strain.frames import mask_off_face
     from vppdic.strain import face_rows, strain_field
     dic, ox, oy = beam_sequence(kappa=KAPPA[:3], y_na=YNA[:3], eyy=EYY[:3], p=P, margin_mm=0.2)
     rows = face_rows(dic.y.values, subset_px=25, pixel_size_mm=P, origin_y_px=oy, height_mm=H)

@@ -174,42 +174,6 @@ def orient_load_log(load_df):
     return out
 
 
-def plausibility_warnings(test_dir: Path, manifest: dict[str, Any], load_df, pressure_df,
-                          cfg: IngestConfig, hidden: list[str],
-                          frame_time_s=None) -> list[dict]:
-    """Every warning of :mod:`vppdic.io.plausibility` for one (oriented) test, plus hidden files."""
-    out: list[dict] = []
-    if hidden:
-        out.append({"code": "hidden_files", "message": (
-            f"{test_dir / manifest['images']['folder']}: hidden file(s) matching images.pattern were "
-            f"not taken as frames: {', '.join(hidden[:10])}{' ...' if len(hidden) > 10 else ''} "
-            f"(e.g. macOS '._' copies; delete them from the copy)")})
-    ll = str(test_dir / manifest["load_log"]["file"])
-    signs = load_df.attrs.get("signs", {})
-    out += plausibility.sign_warnings(signs.get("displacement", 1.0), signs.get("load", 1.0), source=ll)
-    t = load_df["time_s"].to_numpy()
-    d = load_df["displacement_mm"].to_numpy()
-    p = load_df["load_N"].to_numpy()
-    if t.size >= 2:
-        out += plausibility.pressure_warnings(
-            pressure_df["time_s"].to_numpy(), pressure_df["pressure_kPa"].to_numpy(),
-            plausibility.loading_window_s(t, d), nominal_kPa=float(manifest["vacuum_kPa"]),
-            band_kPa=cfg.pressure_band_kPa, source=str(test_dir / manifest["pressure_log"]["file"]))
-        g = manifest["geometry"]
-        ei = plausibility.initial_stiffness_Nmm2(d, p, support_span_mm=g["support_span_mm"],
-                                                 load_span_mm=g["load_span_mm"])
-        out += plausibility.stiffness_warnings(ei, (cfg.stiffness_min_Nmm2, cfg.stiffness_max_Nmm2),
-                                               units=load_df.attrs.get("source_units", {}), source=ll)
-    if frame_time_s is not None:
-        out += plausibility.pressure_coverage_warnings(
-            pressure_df["time_s"].to_numpy(), frame_time_s,
-            source=str(test_dir / manifest["pressure_log"]["file"]))
-    for w in out:
-        log.warning("%s", w["message"])
-    return out
-
-
-
 def resolve_davis_metadata(manifest: dict[str, Any], manifest_times_s, seq, frames: list[Path],
                            source: Path) -> tuple[np.ndarray, float, list[str]]:
     """Frame times and pixel size of DaVis frames, the manifest overriding what DaVis stored.
@@ -328,8 +292,8 @@ def ingest_test(test_dir: str | Path, out_nc: str | Path, *, config: IngestConfi
     if "video_gauge" in manifest:
         raw_files["video_gauge"] = _file_in(test_dir, manifest["video_gauge"]["file"], "video_gauge.file")
         vg_df = read_video_gauge(raw_files["video_gauge"], manifest["video_gauge"])
-    warnings = plausibility_warnings(test_dir, manifest, load_df, pressure_df, cfg, hidden,
-                                     frame_time_s=ft)
+    warnings = plausibility.ingest_warnings(test_dir, manifest, load_df, pressure_df, cfg,
+                                            hidden, frame_time_s=ft)
     t_checked = time.perf_counter()
 
     hashes = hash_files(frames, workers=hash_workers, progress=len(frames) > 50)

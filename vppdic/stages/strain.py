@@ -29,7 +29,7 @@ from vppdic.strain import profiles as pr
 from vppdic.strain.extensometer import (GaugeLine, clip_to_grid, default_lines, line_strain,
                                         relative_error)
 from vppdic.strain.field import strain_field
-from vppdic.strain.frames import face_rows, to_specimen_frame
+from vppdic.strain.frames import mask_off_face, to_specimen_frame
 
 log = logging.getLogger(__name__)
 
@@ -39,39 +39,6 @@ __all__ = ["run_strain", "run_profiles", "compute_profiles"]
 def _as_sequence(ds: xr.Dataset) -> xr.Dataset:
     key = "u" if "u" in ds else "exx"
     return ds if "frame" in ds[key].dims else ds.expand_dims(frame=[0])
-
-
-def mask_off_face(dic: xr.Dataset, *, height_mm: float, pixel_size_mm: float,
-                  origin_y_px: float) -> xr.Dataset:
-    """Flag MASKED (and NaN) the DIC points whose subset crosses the beam face edges
-    (:func:`vppdic.strain.frames.face_rows`). Uses the per-point ``subset_px`` variable when
-    the DIC shrank its subsets at the faces, else the ``subset_px`` attr."""
-    if "subset_px" in dic.data_vars:  # per point: |Y| + (size - 1) p / 2 beyond h / 2
-        size, Y = dic["subset_px"].fillna(0.0), -(dic.y - origin_y_px) * pixel_size_mm
-        off = (np.abs(Y) + 0.5 * (size - 1) * pixel_size_mm > 0.5 * height_mm + 1e-9) & (size > 0)
-        n_off = int(off.any(dim=[d for d in off.dims if d != "y"]).sum())
-    else:
-        subset = dic.attrs.get("subset_px")
-        if subset is None:
-            log.warning("DIC result has no subset_px attr: edge subsets are not masked")
-            return dic
-        rows = face_rows(dic.y.values, subset_px=float(subset), pixel_size_mm=pixel_size_mm,
-                         origin_y_px=origin_y_px, height_mm=height_mm)
-        if rows.all():
-            return dic
-        off = xr.DataArray(~rows, dims=("y",), coords={"y": dic.y})
-        n_off = int((~rows).sum())
-    out = dic.copy()
-    out["u"] = dic.u.where(~off)
-    out["v"] = dic.v.where(~off)
-    status = dic["status"] if "status" in dic else xr.zeros_like(dic.u, dtype=np.uint8)
-    out["status"] = xr.where(off & (status == Status.OK), np.uint8(Status.MASKED),
-                             status).astype(np.uint8).transpose(*dic.u.dims)
-    out["status"].attrs = flag_attrs()
-    for name in out.coords:  # xr.where drops the coordinates' units
-        out[name].attrs = dict(dic[name].attrs)
-    out.attrs["edge_rows_masked"] = n_off
-    return out
 
 
 def run_strain(dic_nc, out_nc, *, config: StrainConfig, ingest_nc=None,

@@ -12,15 +12,22 @@ Strains follow from the chain rule with dX = p dx and dY = -p dy:
 so exx and eyy are unchanged and the shear exy = (dU/dY + dV/dX)/2 changes sign. The same
 holds for Green-Lagrange strains (Exx = UX + (UX^2 + VX^2)/2 keeps its value; every term of
 Exy has exactly one y-derivative or one V factor pair giving an odd count of sign flips).
+Also here: which DIC rows lie on the beam face (:func:`face_rows`, :func:`mask_off_face`).
 """
 from __future__ import annotations
+
+import logging
 
 import numpy as np
 import xarray as xr
 
 from vppdic import units
+from vppdic.status import Status, flag_attrs
 
-__all__ = ["face_rows", "pixel_to_specimen", "specimen_to_pixel", "to_specimen_frame"]
+__all__ = ["face_rows", "mask_off_face", "pixel_to_specimen", "specimen_to_pixel",
+           "to_specimen_frame"]
+
+log = logging.getLogger(__name__)
 
 
 def _check(pixel_size_mm: float) -> None:
@@ -106,3 +113,36 @@ def face_rows(y_px, *, subset_px: float, pixel_size_mm: float, origin_y_px: floa
     _check(pixel_size_mm)
     Y = -(np.asarray(y_px, dtype=float) - origin_y_px) * pixel_size_mm
     return np.abs(Y) + 0.5 * (subset_px - 1) * pixel_size_mm <= 0.5 * height_mm + 1e-9
+
+
+def mask_off_face(dic: xr.Dataset, *, height_mm: float, pixel_size_mm: float,
+                  origin_y_px: float) -> xr.Dataset:
+    """Flag MASKED (and NaN) the DIC points whose subset crosses the beam face edges
+    (:func:`face_rows`). Uses the per-point ``subset_px`` variable when
+    the DIC shrank its subsets at the faces, else the ``subset_px`` attr."""
+    if "subset_px" in dic.data_vars:  # per point: |Y| + (size - 1) p / 2 beyond h / 2
+        size, Y = dic["subset_px"].fillna(0.0), -(dic.y - origin_y_px) * pixel_size_mm
+        off = (np.abs(Y) + 0.5 * (size - 1) * pixel_size_mm > 0.5 * height_mm + 1e-9) & (size > 0)
+        n_off = int(off.any(dim=[d for d in off.dims if d != "y"]).sum())
+    else:
+        subset = dic.attrs.get("subset_px")
+        if subset is None:
+            log.warning("DIC result has no subset_px attr: edge subsets are not masked")
+            return dic
+        rows = face_rows(dic.y.values, subset_px=float(subset), pixel_size_mm=pixel_size_mm,
+                         origin_y_px=origin_y_px, height_mm=height_mm)
+        if rows.all():
+            return dic
+        off = xr.DataArray(~rows, dims=("y",), coords={"y": dic.y})
+        n_off = int((~rows).sum())
+    out = dic.copy()
+    out["u"] = dic.u.where(~off)
+    out["v"] = dic.v.where(~off)
+    status = dic["status"] if "status" in dic else xr.zeros_like(dic.u, dtype=np.uint8)
+    out["status"] = xr.where(off & (status == Status.OK), np.uint8(Status.MASKED),
+                             status).astype(np.uint8).transpose(*dic.u.dims)
+    out["status"].attrs = flag_attrs()
+    for name in out.coords:  # xr.where drops the coordinates' units
+        out[name].attrs = dict(dic[name].attrs)
+    out.attrs["edge_rows_masked"] = n_off
+    return out

@@ -613,3 +613,25 @@ def test_a_footer_line_after_the_data_is_not_taken_for_the_header(tmp_path, capl
             f"'End of test,2024-03-12 10:22')") in caplog.text
     with pytest.raises(ValueError, match=r"no data rows"):  # a header alone is still an error
         read_load_log(write_log(f, []))
+
+
+def test_a_frame_copied_over_another_is_warned(tmp_path):
+    f = folder(tmp_path, n_frames=4)
+    (f / "images" / "frame_2.tif").write_bytes((f / "images" / "frame_1.tif").read_bytes())
+    warnings = json.loads(ingest_attrs(f, tmp_path)["plausibility_warnings_json"])
+    assert warnings == [{"code": "duplicate_frames", "message": (
+        f"{f}/images: 1 frame(s) identical to an earlier one: frame_2.tif = frame_1.tif (a "
+        f"copied frame or a symbolic link; the sequence does not advance there)")}]
+
+
+def test_frames_inside_a_gap_of_the_load_log_are_warned(tmp_path):
+    from vppdic.io.plausibility import load_gap_warnings
+
+    t = np.round(np.arange(0.0, 10.01, 0.1), 3)
+    frames = np.arange(0.0, 10.5, 1.0)
+    assert load_gap_warnings(t, frames, source="l") == []  # steady 10 Hz, frames at 1 Hz
+    holed = t[(t < 3.05) | (t > 6.95)]  # rows 3.1 .. 6.9 s dropped: frames 4, 5, 6 inside
+    (w,) = load_gap_warnings(holed, frames, source="l")
+    assert w == {"code": "load_log_gap", "message": (
+        "l: the load log has a gap of 4 s (3 .. 7 s; it samples every 0.1 s) with 3 frame(s) "
+        "inside: their load and displacement are interpolated across the gap, not measured")}

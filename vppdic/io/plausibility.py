@@ -20,6 +20,13 @@ the report shows per test. A warning is ``{"code": ..., "message": ...}``; the c
     than 10 % of it and than five of its own sampling intervals: the vacuum checks above see only part of the test (a logger started
     late or stopped early, or a time unit in the header that is not the one of the values,
     e.g. ``Time (ms)`` over seconds).
+``load_log_gap``
+    The load log has a gap longer than five of its own sampling intervals with frames inside
+    it (rows dropped as empty, or the logger paused): those frames' loads are interpolated
+    across the gap, not measured.
+``duplicate_frames``
+    Two or more frames have the same content (sha256): a frame copied over another, or a
+    symbolic link to another frame; the sequence does not advance there.
 ``stiffness_range``
     The initial flexural stiffness estimated from the log, EI = k a^2 (3L - 4a) / 12 with
     k the initial slope of total load over load-point displacement (four-point bending,
@@ -105,6 +112,46 @@ def pressure_coverage_warnings(pressure_time_s, frame_time_s, *, source: str,
                f"{source}: the pressure log {problems[0]}; the frames span {a:g} .. {b:g} s, so "
                f"the vacuum checks see only part of the test (check that the logger ran "
                f"through the test and the time unit of its header)")]
+
+
+def load_gap_warnings(load_time_s, frame_time_s, *, source: str,
+                      factor: float = 5.0) -> list[Warning_]:
+    """``load_log_gap`` for the largest gap with frames inside (module docstring)."""
+    t = np.asarray(load_time_s, float)
+    f = np.asarray(frame_time_s, float)
+    if t.size < 3 or f.size == 0:
+        return []
+    d = np.diff(t)
+    wide = np.flatnonzero(d > factor * float(np.median(d)))
+    inside = [(k, int(np.sum((f > t[k]) & (f < t[k + 1])))) for k in wide]
+    inside = [(k, n) for k, n in inside if n]
+    if not inside:
+        return []
+    k, n = max(inside, key=lambda kn: d[kn[0]])
+    total = sum(n for _, n in inside)
+    more = f" ({len(inside)} such gaps, {total} frames in all)" if len(inside) > 1 else ""
+    return [_w("load_log_gap",
+               f"{source}: the load log has a gap of {d[k]:g} s ({t[k]:g} .. {t[k + 1]:g} s; "
+               f"it samples every {np.median(d):g} s) with {n} frame(s) inside{more}: their "
+               f"load and displacement are interpolated across the gap, not measured")]
+
+
+def duplicate_frame_warnings(frames, hashes, *, source: str) -> list[Warning_]:
+    """``duplicate_frames`` when frames share a sha256 (module docstring)."""
+    first: dict[str, str] = {}
+    pairs = []
+    for f, h in zip(frames, hashes):
+        name = Path(f).name
+        if h in first:
+            pairs.append(f"{name} = {first[h]}")
+        else:
+            first[h] = name
+    if not pairs:
+        return []
+    return [_w("duplicate_frames",
+               f"{source}: {len(pairs)} frame(s) identical to an earlier one: "
+               f"{', '.join(pairs[:5])}{' ...' if len(pairs) > 5 else ''} (a copied frame or a "
+               f"symbolic link; the sequence does not advance there)")]
 
 
 def initial_stiffness_Nmm2(displacement_mm, load_N, *, support_span_mm: float,
@@ -196,6 +243,7 @@ def ingest_warnings(test_dir: Path, manifest: dict[str, Any], load_df, pressure_
         out += stiffness_warnings(ei, (cfg.stiffness_min_Nmm2, cfg.stiffness_max_Nmm2),
                                                units=load_df.attrs.get("source_units", {}), source=ll)
     if frame_time_s is not None:
+        out += load_gap_warnings(t, frame_time_s, source=ll)
         out += pressure_coverage_warnings(
             pressure_df["time_s"].to_numpy(), frame_time_s,
             source=str(test_dir / manifest["pressure_log"]["file"]))

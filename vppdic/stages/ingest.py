@@ -297,6 +297,10 @@ def ingest_test(test_dir: str | Path, out_nc: str | Path, *, config: IngestConfi
     t_checked = time.perf_counter()
 
     hashes = hash_files(frames, workers=hash_workers, progress=len(frames) > 50)
+    for w in plausibility.duplicate_frame_warnings(frames, hashes,
+                                                   source=str(Path(frames[0]).parent)):
+        log.warning("%s", w["message"])
+        warnings.append(w)
     inputs = {str(p): sha256_large(p) for p in raw_files.values()}
     inputs.update({str(f): h for f, h in zip(frames, hashes)})
     t_hashed = time.perf_counter()

@@ -100,16 +100,14 @@ def pressure_coverage_warnings(pressure_time_s, frame_time_s, *, source: str,
     inside = np.concatenate([[max(a, float(t[0]))], t[(t > a) & (t < b)], [min(b, float(t[-1]))]])
     gap = float(np.max(np.diff(inside))) if covered > 0 else span
     spacing = float(np.median(np.diff(t))) if t.size >= 2 else span
-    problems = []
     if covered < min_fraction * span:
-        problems.append(f"covers {covered / span:.0%} of the frames' span ({t[0]:g} .. "
-                        f"{t[-1]:g} s)")
+        problem = f"covers {covered / span:.0%} of the frames' span ({t[0]:g} .. {t[-1]:g} s)"
     elif gap > max_gap_fraction * span and gap > 5.0 * spacing:  # a gap, not the sampling
-        problems.append(f"has a gap of {gap:g} s")
-    if not problems:
+        problem = f"has a gap of {gap:g} s"
+    else:
         return []
     return [_w("pressure_coverage",
-               f"{source}: the pressure log {problems[0]}; the frames span {a:g} .. {b:g} s, so "
+               f"{source}: the pressure log {problem}; the frames span {a:g} .. {b:g} s, so "
                f"the vacuum checks see only part of the test (check that the logger ran "
                f"through the test and the time unit of its header)")]
 

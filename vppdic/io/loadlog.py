@@ -12,17 +12,16 @@ warning is logged. Every other problem raises :class:`~vppdic.io.tabular.LogForm
 """
 from __future__ import annotations
 
-import logging
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
 import pandas as pd
 
-from vppdic.io.tabular import LogFormatError, Table, check_time, locate_table, parse_column
+from vppdic.io.tabular import (LogFormatError, Table, check_time, dropped_lines, locate_table,
+                               parse_column)
 from vppdic.units import FORCE_TO_N, LENGTH_TO_MM, TIME_TO_S
 
-log = logging.getLogger(__name__)
 
 ROLES: dict[str, tuple[str, dict[str, float], str]] = {
     # role: (output column, unit table, quantity name)
@@ -136,10 +135,7 @@ def read_load_log(path: str | Path, *, encoding: str | None = None,
         out[col] = parse_column(table, j) * factor
     lines = np.asarray(table.row_lines)
     bad = np.isnan(out["time_s"]) | np.isnan(out["displacement_mm"]) | np.isnan(out["load_N"])
-    dropped = lines[bad].tolist()
-    if dropped:
-        log.warning("%s: dropped %d row(s) with an empty/NaN value (lines %s)", table.path,
-                    len(dropped), ", ".join(map(str, dropped[:10])) + (" ..." if len(dropped) > 10 else ""))
+    dropped = dropped_lines(table, bad)
     keep = ~bad
     if not keep.any():
         raise LogFormatError(f"{table.path}: all {bad.size} data rows (from line "

@@ -7,16 +7,15 @@ load-log reader. Rows with an empty/NaN value are dropped and counted in ``attrs
 """
 from __future__ import annotations
 
-import logging
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from vppdic.io.tabular import LogFormatError, check_time, locate_table, parse_column
+from vppdic.io.tabular import (LogFormatError, check_time, dropped_lines, locate_table,
+                               parse_column)
 from vppdic.units import ATMOSPHERE_KPA, PRESSURE_TO_KPA, TIME_TO_S
 
-log = logging.getLogger(__name__)
 
 VOLTAGE_TO_V = {"v": 1.0, "volt": 1.0, "volts": 1.0, "mv": 1e-3}
 #: readings this far below zero are accepted as sensor noise around "no vacuum" [kPa]
@@ -71,11 +70,7 @@ def read_pressure_log(path: str | Path, *, quantity: str = "kPa", slope_kPa_per_
     if bad.all():
         raise LogFormatError(f"{table.path}: all {bad.size} data rows have empty/NaN values; "
                              f"the pressure log is empty")
-    if bad.any():
-        dropped = lines[bad].tolist()
-        log.warning("%s: dropped %d row(s) with an empty/NaN value (lines %s)", table.path,
-                    len(dropped),
-                    ", ".join(map(str, dropped[:10])) + (" ..." if len(dropped) > 10 else ""))
+    dropped = dropped_lines(table, bad)
     t, p, kept = t[~bad], p[~bad], lines[~bad]
     check_time(table.path, t, kept.tolist())
     out = np.flatnonzero((p < -NOISE_KPA) | (p > ATMOSPHERE_KPA))
@@ -88,5 +83,5 @@ def read_pressure_log(path: str | Path, *, quantity: str = "kPa", slope_kPa_per_
     df.attrs.update({"source": str(table.path), "quantity": quantity,
                      "source_columns": {"time": table.names[jt], "pressure": table.names[jp]},
                      "source_units": {"time": table.units[jt], "pressure": table.units[jp]},
-                     "dropped_rows": int(bad.sum()), "dropped_lines": lines[bad].tolist()})
+                     "dropped_rows": len(dropped), "dropped_lines": dropped})
     return df

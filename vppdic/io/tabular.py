@@ -21,7 +21,7 @@ import pandas as pd
 
 from vppdic.io.textdecode import SUGGESTED_ENCODINGS, LogFormatError, decode_text
 
-__all__ = ["LogFormatError", "SUGGESTED_ENCODINGS", "Table", "check_time", "decode_text",
+__all__ = ["LogFormatError", "SUGGESTED_ENCODINGS", "Table", "check_time", "decode_text", "dropped_lines",
            "locate_table", "parse_column", "sniff_delimiter", "split_unit"]
 
 #: cell texts read as a missing value (the row is then counted and dropped by the readers)
@@ -304,6 +304,16 @@ def parse_column(table: Table, j: int) -> np.ndarray:
                              f"{cells[k]!r} is not a finite number; expected a finite value "
                              f"(an overflow or 'inf' marks a broken export)")
     return values
+
+
+def dropped_lines(table: Table, bad: np.ndarray) -> list[int]:
+    """File lines of the data rows flagged ``bad`` (an empty/NaN value in a used column), each
+    reader's rows to drop; a warning names them (the first ten)."""
+    lines = np.asarray(table.row_lines)[np.asarray(bad, dtype=bool)].tolist()
+    if lines:
+        log.warning("%s: dropped %d row(s) with an empty/NaN value (lines %s)", table.path,
+                    len(lines), ", ".join(map(str, lines[:10])) + (" ..." if len(lines) > 10 else ""))
+    return lines
 
 
 def check_time(path: Path, time: np.ndarray, lines: list[int], name: str = "time") -> None:

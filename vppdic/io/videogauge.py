@@ -10,14 +10,14 @@ any used column are dropped with a warning naming their lines and counted in
 """
 from __future__ import annotations
 
-import logging
 from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
 import pandas as pd
 
-from vppdic.io.tabular import LogFormatError, check_time, locate_table, parse_column
+from vppdic.io.tabular import (LogFormatError, check_time, dropped_lines, locate_table,
+                               parse_column)
 from vppdic.units import TIME_TO_S
 
 STRAIN_FACTOR = {"1": 1.0, "%": 1e-2, "ustrain": 1e-6}
@@ -28,8 +28,6 @@ STRAIN_UNIT_SPELLINGS = {
     "ustrain": {"ustrain", "\u00b5strain", "\u03bcstrain", "microstrain", "\u00b5\u03b5",
                 "\u03bc\u03b5", "ue", "um/m", "\u00b5m/m", "\u03bcm/m"},
 }
-
-log = logging.getLogger(__name__)
 
 
 def _check_strain_unit(table, j: int, declared: str, field: str) -> None:
@@ -87,11 +85,7 @@ def read_video_gauge(path: str | Path, spec: Mapping[str, Any]) -> pd.DataFrame:
         raise LogFormatError(f"{table.path}: every data row has an empty/NaN value; the "
                              f"video-gauge log is empty")
     lines = np.asarray(table.row_lines)
-    dropped = lines[bad].tolist()
-    if dropped:
-        log.warning("%s: dropped %d row(s) with an empty/NaN value (lines %s)", table.path,
-                    len(dropped),
-                    ", ".join(map(str, dropped[:10])) + (" ..." if len(dropped) > 10 else ""))
+    dropped = dropped_lines(table, bad)
     df = pd.DataFrame({k: v[~bad] for k, v in cols.items()})
     check_time(table.path, df["time_s"].to_numpy(), lines[~bad].tolist())
     df.attrs.update({"source": str(table.path), "dropped_rows": len(dropped),

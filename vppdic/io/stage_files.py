@@ -24,6 +24,11 @@ class Kind(NamedTuple):
     attrs: tuple[str, ...] = ()       #: root attributes it always has
     variables: tuple[str, ...] = ()   #: variables it always has
 
+    def missing(self, attrs, variables) -> list[str]:
+        """What of this kind's marks a file's root ``attrs`` and ``variables`` lack."""
+        return ([f"attribute {a!r}" for a in self.attrs if a not in attrs]
+                + [f"variable {v!r}" for v in self.variables if v not in variables])
+
 
 #: kind -> how it is recognised and which command writes it
 KINDS: dict[str, Kind] = {
@@ -66,8 +71,7 @@ def open_stage_file(path: str | os.PathLike, kind: str):
     except (OSError, ValueError) as exc:
         raise ValueError(f"{p}: not a readable netCDF-4 file ({exc}); expected the {kind} "
                          f"result file, made by {spec.made_by}") from exc
-    missing = ([f"attribute {a!r}" for a in spec.attrs if a not in ds.attrs]
-               + [f"variable {v!r}" for v in spec.variables if v not in ds.variables])
+    missing = spec.missing(ds.attrs, ds.variables)
     if missing:
         ds.close()
         raise ValueError(f"{p}: not {_article(kind)} {kind} result file (no "
@@ -98,8 +102,7 @@ def is_result_file(path: str | os.PathLike, kind: str | Kind) -> bool:
     spec = KINDS[kind] if isinstance(kind, str) else kind
     try:
         with h5py.File(path, "r") as f:
-            return (all(a in f.attrs for a in spec.attrs)
-                    and all(v in f for v in spec.variables))
+            return not spec.missing(f.attrs, f)
     except (OSError, ValueError):
         return False
 
@@ -148,7 +151,7 @@ def _raw_guard(p: Path, target: Path, folders) -> None:
         folder = Path(folder).resolve()
         root = folder.parent.parent  # raw/<campaign>/<test>: the raw data folder itself
         for g in [folder] + ([root] if root.name == "raw" else []):
-            if target == g or target.is_relative_to(g):
+            if target.is_relative_to(g):
                 what = "the raw test folder" if g == folder else "the raw data folder"
                 raise ValueError(f"{p}: lies inside {what} {g}; nothing under raw data is "
                                  f"written: give an output outside it (e.g. "

@@ -20,6 +20,7 @@ from tqdm import tqdm
 
 from vppdic import units
 from vppdic.io import write_dataset
+from vppdic.io.stage_files import Kind, is_result_file
 from vppdic.synth import beam as _beam
 from vppdic.synth import logs
 from vppdic.synth.scene import Scene, load_scene
@@ -183,19 +184,14 @@ def manifest(scene: Scene, roi: dict[str, int], video_gauge: dict | None) -> dic
     return m
 
 
+#: the ground truth a render writes beside its frames
+TRUTH = Kind("vppdic synth SCENE --out DIR (DIR/truth.nc)", attrs=("scene", "deformation_kind"))
+
+
 def is_synthetic_render(folder: str | os.PathLike) -> bool:
     """True if ``folder`` holds a render of :func:`render_scene` (its ``truth.nc`` carries the
     scene name and deformation kind, which no lab folder has)."""
-    truth = Path(folder) / "truth.nc"
-    if not truth.is_file():
-        return False
-    import h5py
-
-    try:
-        with h5py.File(truth, "r") as fh:
-            return "scene" in fh.attrs and "deformation_kind" in fh.attrs
-    except OSError:
-        return False
+    return is_result_file(Path(folder) / "truth.nc", TRUTH)
 
 
 def check_render_target(out_dir: str | os.PathLike, *, owned: bool = False) -> Path:

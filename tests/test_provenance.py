@@ -48,6 +48,33 @@ def test_atomic_write_keeps_old_file_on_failure(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["result.txt"]
 
 
+def test_atomic_write_flushes_the_file_before_the_rename_and_the_folder_after(tmp_path, monkeypatch):
+    """The data reach the disk before the final name points at them, and the rename itself
+    is flushed: a power cut leaves the old file or the whole new one."""
+    import os
+    import vppdic.io.provenance as prov
+
+    events = []
+    real_fsync, real_replace = os.fsync, os.replace
+
+    def fsync(fd):
+        st = os.fstat(fd)
+        events.append(("fsync", "dir" if os.path.stat.S_ISDIR(st.st_mode) else st.st_size))
+        real_fsync(fd)
+
+    def replace(src, dst):
+        events.append(("replace", os.path.basename(dst)))
+        real_replace(src, dst)
+
+    monkeypatch.setattr(prov.os, "fsync", fsync)
+    monkeypatch.setattr(prov.os, "replace", replace)
+    target = tmp_path / "result.txt"
+    with atomic_path(target) as tmp:
+        tmp.write_bytes(b"x" * 1234)
+    assert events == [("fsync", 1234), ("replace", "result.txt"), ("fsync", "dir")]
+    assert target.read_bytes() == b"x" * 1234
+
+
 def test_write_dataset_requires_units(tmp_path):
     ds = xr.Dataset({"u": ("x", np.zeros(2))})
     with pytest.raises(ValueError, match="without a 'units' attr: \\['u'\\]"):

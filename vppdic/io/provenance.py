@@ -68,7 +68,9 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; rename it onto ``path`` only on success.
 
     If the body raises, the temporary file is removed and ``path`` is left untouched, so a
-    crash never leaves a half-written result that a later run would trust.
+    crash never leaves a half-written result that a later run would trust. The file is
+    flushed to disk before the rename and the folder after it (:func:`_flush_to_disk`), so a
+    power cut leaves either the old file or the complete new one under the final name.
     """
     target = Path(path)
     if target.is_dir():
@@ -82,10 +84,33 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     os.chmod(tmp_path, 0o666 & ~umask)  # mkstemp makes 0600; results are ordinary files
     try:
         yield tmp_path
+        _flush_to_disk(tmp_path)
         os.replace(tmp_path, target)
+        _flush_to_disk(target.parent)
     except BaseException:
         tmp_path.unlink(missing_ok=True)
         raise
+
+
+def _flush_to_disk(path: Path) -> None:
+    """``fsync`` a file (its data, before the rename publishes it) or a folder (the rename
+    itself). Without the first, a power cut shortly after the rename can leave the final
+    name on a file of zero length on file systems that order metadata before data. Folders
+    cannot be opened for it on every platform; there the rename is left to the system."""
+    flags = os.O_RDONLY | getattr(os, "O_DIRECTORY", 0) if path.is_dir() else os.O_RDONLY
+    try:
+        fd = os.open(path, flags)
+    except OSError:
+        if path.is_dir():
+            return
+        raise
+    try:
+        os.fsync(fd)
+    except OSError:
+        if not path.is_dir():
+            raise
+    finally:
+        os.close(fd)
 
 
 def write_dataset(ds, path: str | os.PathLike, *, config: Mapping[str, Any] | None,

@@ -6,6 +6,9 @@ import os
 
 from snakemake.utils import min_version, validate
 
+import yaml
+
+from vppdic.io.config_file import check_config_numbers, exponent_numbers
 from vppdic.resources import schema_path
 
 min_version("9.0")
@@ -14,6 +17,11 @@ min_version("9.0")
 configfile: os.path.join(workflow.basedir, "workflow", "config", "config.yaml")
 
 
+# Snakemake reads the config as YAML 1.1: '025' as 21 (refused here, naming the file and
+# line) and '1e-4' as text (made the number it is, where the schema wants a number)
+check_config_numbers(workflow.configfiles)
+with open(schema_path("config"), encoding="utf-8") as fh:
+    exponent_numbers(config, yaml.safe_load(fh))
 validate(config, str(schema_path("config")))
 
 

@@ -26,6 +26,8 @@ import typing
 from enum import StrEnum
 from typing import Any, ClassVar, Mapping, Self
 
+from vppdic.io.yamlsafe import EXP_FLOAT
+
 #: Unit strings used in option metadata; "1" is dimensionless, "" is a name or switch.
 NO_UNIT = ""
 
@@ -98,6 +100,8 @@ def _coerce(where: str, value: Any, tp: Any) -> Any:
             raise ValueError(f"config {where}: expected an integer, got {value!r}")
         return value
     if tp is float:
+        if isinstance(value, str) and EXP_FLOAT.match(value.strip()):
+            return float(value)  # YAML 1.1 (Snakemake's config) leaves '1e-4' as text
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ValueError(f"config {where}: expected a number, got {value!r}")
         return float(value)

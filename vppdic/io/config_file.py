@@ -10,9 +10,11 @@ from __future__ import annotations
 import logging
 import os
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import yaml
+
+from vppdic.io.yamlsafe import EXP_FLOAT, load_yaml_numbers
 
 #: where a command looks for the workflow config when none is given (relative to the cwd)
 DEFAULT_CONFIG = "workflow/config/config.yaml"
@@ -41,7 +43,7 @@ def read_config_file(path: str | os.PathLike | None) -> dict[str, Any]:
                          f"expected a workflow config YAML (e.g. {DEFAULT_CONFIG} of the "
                          f"project), or '' for the built-in defaults")
     try:
-        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+        data = load_yaml_numbers(p.read_text(encoding="utf-8"), p)
     except UnicodeDecodeError as exc:
         raise ValueError(f"{p}: not UTF-8 text ({exc.reason} at byte {exc.start}); expected a "
                          f"workflow config YAML") from None
@@ -76,3 +78,32 @@ def config_help(section: str) -> str:
     """The ``--config`` help text of a command that uses section ``section``."""
     return (f"workflow config YAML whose '{section}' section is used [{DEFAULT_CONFIG} if it "
             f"exists here, else the built-in defaults; '' = the defaults]")
+
+
+def check_config_numbers(paths) -> None:
+    """Refuse, in each of the config files ``paths``, the integers that YAML 1.1 reads in
+    another base than ten (``025`` is 21, ``1:20`` is 80: :mod:`vppdic.io.yamlsafe`).
+    Snakemake parses the workflow's config files itself and would pass those on silently; the
+    workflow calls this on them first. A missing file is Snakemake's to report."""
+    for path in paths:
+        p = Path(path)
+        if p.is_file():
+            load_yaml_numbers(p.read_text(encoding="utf-8"), p)
+
+
+def exponent_numbers(config: dict[str, Any], schema: Mapping[str, Any]) -> list[str]:
+    """Turn into floats, in place, the options of ``config`` (section -> option -> value)
+    that the JSON ``schema`` types as numbers and that arrived as text in exponent notation
+    without a decimal point (``1e-4``: text to YAML 1.1, and so to Snakemake). Returns their
+    dotted names. Text anywhere else is left as it is."""
+    changed = []
+    for section, options in config.items():
+        props = schema.get("properties", {}).get(section, {}).get("properties", {})
+        if not isinstance(options, dict):
+            continue
+        for key, value in options.items():
+            if (isinstance(value, str) and EXP_FLOAT.match(value.strip())
+                    and props.get(key, {}).get("type") in ("number", ["number", "null"])):
+                options[key] = float(value)
+                changed.append(f"{section}.{key}")
+    return changed

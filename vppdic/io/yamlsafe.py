@@ -10,13 +10,20 @@ that is refused here, with the line, before anything is built from it:
 - nesting deeper than :data:`MAX_DEPTH` (a pathological ``[[[[...`` would exhaust the stack);
 - a key given twice in one mapping (YAML keeps the last value silently);
 - ``.nan`` / ``.inf`` / overflowing floats such as ``1.0e+400``, anywhere in the document;
-- text that is not UTF-8: UTF-16/32 (a Windows editor's "Unicode"), binary content.
+- text that is not UTF-8: UTF-16/32 (a Windows editor's "Unicode"), binary content;
+- integers that YAML 1.1 reads in another base: a leading zero (``012`` is octal 10), ``0x``
+  (hexadecimal), ``0b`` (binary) and ``1:20`` (base 60, read as 80). A lab file means
+  decimal; the value is refused with what YAML would have made of it.
+
+Numbers in exponent notation without a decimal point (``5e-2``, ``2E5``), which YAML 1.1
+reads as text, are read as the floats they are (as YAML 1.2 does).
 
 Errors are :class:`YamlError` (a ValueError) as ``<file>: line <n>: <what>; expected <what>``.
 """
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -63,8 +70,26 @@ def _check_events(text: str) -> None:
             depth -= 1
 
 
+#: integers YAML 1.1 reads in a base other than ten (sexagesimal ``1:20`` included)
+_OTHER_BASE = re.compile(r"^[-+]?(0[0-9_]+|0[xX][0-9a-fA-F_]+|0b[01_]+|[1-9][0-9_]*(:[0-5]?[0-9])+)$")
+#: exponent notation without a decimal point, text to YAML 1.1
+EXP_FLOAT = re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$")
+
+
 class _StrictLoader(_Base):
-    """Safe loader whose mappings refuse duplicate keys (aliases and depth: :func:`_check_events`)."""
+    """Safe loader whose mappings refuse duplicate keys (aliases and depth: :func:`_check_events`),
+    integers in another base than ten refused, exponent notation read as a float."""
+
+    def construct_yaml_int(self, node):
+        text = str(node.value)
+        if _OTHER_BASE.match(text):
+            value = super().construct_yaml_int(node)
+            base = ("base 60" if ":" in text else "hexadecimal" if "x" in text.lower()
+                    else "binary" if "b" in text else "octal")
+            raise _Refused(node.start_mark.line + 1,
+                           f"'{text}' is read by YAML as the {base} number {value}; expected a "
+                           f"plain decimal number (quote it if it is a name, a date or a time)")
+        return super().construct_yaml_int(node)
 
     def construct_mapping(self, node, deep=False):
         seen: dict[Any, int] = {}
@@ -81,6 +106,10 @@ class _StrictLoader(_Base):
                                      f"expected each key once (YAML would silently keep the last)")
             seen[key] = line
         return super().construct_mapping(node, deep=deep)
+
+
+_StrictLoader.add_constructor("tag:yaml.org,2002:int", _StrictLoader.construct_yaml_int)
+_StrictLoader.add_implicit_resolver("tag:yaml.org,2002:float", EXP_FLOAT, list("-+0123456789"))
 
 
 def decode_yaml_bytes(raw: bytes, path: str | Path) -> str:
@@ -115,6 +144,19 @@ def non_finite_fields(obj: Any, where: tuple = ()) -> list[tuple[str, float]]:
         for i, v in enumerate(obj):
             out += non_finite_fields(v, where + (i,))
     return out
+
+
+def load_yaml_numbers(text: str, path: str | Path) -> Any:
+    """Parse YAML ``text`` (of the file ``path``) with this module's number rules and
+    duplicate-key refusal only (for config files, which may be larger and use anchors).
+    Refusals are :class:`YamlError`; other YAML errors propagate as ``yaml.YAMLError``."""
+    loader = _StrictLoader(text)
+    try:
+        return loader.get_single_data()
+    except _Refused as exc:
+        raise YamlError(f"{path}: line {exc.line}: {exc.what}") from None
+    finally:
+        loader.dispose()
 
 
 def load_yaml_strict(path: str | Path, *, max_bytes: int = MAX_BYTES) -> Any:

@@ -103,3 +103,16 @@ def test_workflow_takes_exponent_notation_and_refuses_a_leading_zero(tmp_path):
     assert bad.returncode != 0
     assert (f"{tmp_path / 'overlay.yaml'}: line 2: '025' is read by YAML as the octal number 21"
             in bad.stdout + bad.stderr)
+
+
+def test_exponent_numbers_changes_only_options_typed_as_numbers():
+    from vppdic.io.config_file import exponent_numbers
+
+    schema = {"properties": {"dic": {"properties": {"convergence_tol": {"type": "number"},
+                                                    "interpolation": {"type": "string"}}},
+                             "campaign": {"properties": {"campaigns": {"type": "array"}}}}}
+    cfg = {"dic": {"convergence_tol": "1e-4", "interpolation": "1e3"},
+           "campaign": {"campaigns": ["2e3"]}}
+    assert exponent_numbers(cfg, schema) == ["dic.convergence_tol"]
+    assert cfg == {"dic": {"convergence_tol": 1e-4, "interpolation": "1e3"},
+                   "campaign": {"campaigns": ["2e3"]}}

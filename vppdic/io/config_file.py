@@ -95,15 +95,15 @@ def exponent_numbers(config: dict[str, Any], schema: Mapping[str, Any]) -> list[
     """Turn into floats, in place, the options of ``config`` (section -> option -> value)
     that the JSON ``schema`` types as numbers and that arrived as text in exponent notation
     without a decimal point (``1e-4``: text to YAML 1.1, and so to Snakemake). Returns their
-    dotted names. Text anywhere else is left as it is."""
+    dotted names. Text anywhere else (names, lists) is left as it is."""
     changed = []
     for section, options in config.items():
         props = schema.get("properties", {}).get(section, {}).get("properties", {})
         if not isinstance(options, dict):
             continue
         for key, value in options.items():
-            if (isinstance(value, str) and EXP_FLOAT.match(value.strip())
-                    and props.get(key, {}).get("type") in ("number", ["number", "null"])):
+            if (props.get(key, {}).get("type") == "number" and isinstance(value, str)
+                    and EXP_FLOAT.match(value.strip())):
                 options[key] = float(value)
                 changed.append(f"{section}.{key}")
     return changed

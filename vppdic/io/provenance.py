@@ -86,28 +86,27 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
         yield tmp_path
         _flush_to_disk(tmp_path)
         os.replace(tmp_path, target)
-        _flush_to_disk(target.parent)
+        _flush_to_disk(target.parent, folder=True)
     except BaseException:
         tmp_path.unlink(missing_ok=True)
         raise
 
 
-def _flush_to_disk(path: Path) -> None:
-    """``fsync`` a file (its data, before the rename publishes it) or a folder (the rename
+def _flush_to_disk(path: Path, *, folder: bool = False) -> None:
+    """``fsync`` a file (its data, before the rename publishes it) or a ``folder`` (the rename
     itself). Without the first, a power cut shortly after the rename can leave the final
     name on a file of zero length on file systems that order metadata before data. Folders
     cannot be opened for it on every platform; there the rename is left to the system."""
-    flags = os.O_RDONLY | getattr(os, "O_DIRECTORY", 0) if path.is_dir() else os.O_RDONLY
     try:
-        fd = os.open(path, flags)
+        fd = os.open(path, os.O_RDONLY | (getattr(os, "O_DIRECTORY", 0) if folder else 0))
     except OSError:
-        if path.is_dir():
+        if folder:
             return
         raise
     try:
         os.fsync(fd)
     except OSError:
-        if not path.is_dir():
+        if not folder:
             raise
     finally:
         os.close(fd)

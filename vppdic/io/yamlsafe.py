@@ -168,11 +168,9 @@ def load_yaml_strict(path: str | Path, *, max_bytes: int = MAX_BYTES) -> Any:
         raise YamlError(f"{path}: larger than {max_bytes // 1024} KiB; expected a small text "
                         f"manifest (is this the right file?)")
     text = decode_yaml_bytes(raw, path)
-    loader = None
     try:
         _check_events(text)
-        loader = _StrictLoader(text)
-        data = loader.get_single_data()
+        data = load_yaml_numbers(text, path)
     except _Refused as exc:
         raise YamlError(f"{path}: line {exc.line}: {exc.what}") from None
     except yaml.YAMLError as exc:
@@ -183,9 +181,6 @@ def load_yaml_strict(path: str | Path, *, max_bytes: int = MAX_BYTES) -> Any:
                         f"lines as in the manifest example of docs/raw-data.md") from None
     except RecursionError:
         raise YamlError(f"{path}: nesting too deep; expected a flat manifest") from None
-    finally:
-        if loader is not None:
-            loader.dispose()
     bad = non_finite_fields(data)
     if bad:
         raise YamlError("\n".join(f"{path}: field {f}: found {v}; expected a finite number"

@@ -212,7 +212,7 @@ def sign_warnings(sign_displacement: float, sign_load: float, *, source: str) ->
 
 
 def ingest_warnings(test_dir: Path, manifest: dict[str, Any], load_df, pressure_df, cfg,
-                  hidden: list[str], frame_time_s=None) -> list[Warning_]:
+                    hidden: list[str], frame_time_s=None) -> list[Warning_]:
     """Every warning of this module for one ingested (oriented) test, plus hidden files.
 
     ``cfg``: the ingest options (``pressure_band_kPa``, ``stiffness_min_Nmm2``,
@@ -225,26 +225,25 @@ def ingest_warnings(test_dir: Path, manifest: dict[str, Any], load_df, pressure_
             f"not taken as frames: {', '.join(hidden[:10])}{' ...' if len(hidden) > 10 else ''} "
             f"(e.g. macOS '._' copies; delete them from the copy)")})
     ll = str(test_dir / manifest["load_log"]["file"])
+    pl = str(test_dir / manifest["pressure_log"]["file"])
     signs = load_df.attrs.get("signs", {})
     out += sign_warnings(signs.get("displacement", 1.0), signs.get("load", 1.0), source=ll)
     t = load_df["time_s"].to_numpy()
     d = load_df["displacement_mm"].to_numpy()
     p = load_df["load_N"].to_numpy()
+    tp = pressure_df["time_s"].to_numpy()
     if t.size >= 2:
-        out += pressure_warnings(
-            pressure_df["time_s"].to_numpy(), pressure_df["pressure_kPa"].to_numpy(),
-            loading_window_s(t, d), nominal_kPa=float(manifest["vacuum_kPa"]),
-            band_kPa=cfg.pressure_band_kPa, source=str(test_dir / manifest["pressure_log"]["file"]))
+        out += pressure_warnings(tp, pressure_df["pressure_kPa"].to_numpy(),
+                                 loading_window_s(t, d), nominal_kPa=float(manifest["vacuum_kPa"]),
+                                 band_kPa=cfg.pressure_band_kPa, source=pl)
         g = manifest["geometry"]
         ei = initial_stiffness_Nmm2(d, p, support_span_mm=g["support_span_mm"],
-                                                 load_span_mm=g["load_span_mm"])
+                                    load_span_mm=g["load_span_mm"])
         out += stiffness_warnings(ei, (cfg.stiffness_min_Nmm2, cfg.stiffness_max_Nmm2),
-                                               units=load_df.attrs.get("source_units", {}), source=ll)
+                                  units=load_df.attrs.get("source_units", {}), source=ll)
     if frame_time_s is not None:
         out += load_gap_warnings(t, frame_time_s, source=ll)
-        out += pressure_coverage_warnings(
-            pressure_df["time_s"].to_numpy(), frame_time_s,
-            source=str(test_dir / manifest["pressure_log"]["file"]))
+        out += pressure_coverage_warnings(tp, frame_time_s, source=pl)
     for w in out:
         log.warning("%s", w["message"])
     return out

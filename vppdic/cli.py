@@ -23,7 +23,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="vppdic",
         description="Four-point bending of vacuum-packed particle beams: synth, ingest, dic, "
-                    "strain, profiles, stiffness, models, compare, report, config, bench.")
+                    "strain, profiles, stiffness, models, compare, report, config, bench, docs.")
     parser.add_argument("--version", action="version", version=f"vppdic {vppdic.__version__}")
     parser.add_argument("-v", "--verbose", action="count", default=0,
                         help="more log output (-v info, -vv debug)")

@@ -1,7 +1,10 @@
-"""Files the package ships and reads at run time: parameter cards, JSON schemas, scenes.
+"""Files the package ships: parameter cards, JSON schemas, scenes (read at run time) and the
+documentation pages that error messages and option help cite (``docs/NAME.md``).
 
-They live inside the package (``vppdic/cards``, ``vppdic/schemas``, ``vppdic/scenes``) and are
-found through :mod:`importlib.resources`, so an installed wheel needs no repository checkout.
+They live inside the package (``vppdic/cards``, ``vppdic/schemas``, ``vppdic/scenes``;
+``vppdic/docs`` is a link to the repository's ``docs/`` folder, whose pages the wheel holds as
+files) and are found through :mod:`importlib.resources`, so an installed wheel needs no
+repository checkout.
 Every function returns a file-system path; callers that want other cards or scenes pass their
 own folder instead (``cards_dir=``, ``campaign.scenes_dir``).
 """
@@ -16,11 +19,11 @@ CARD_NAMES = ("vppb", "jcp", "beams")
 SCHEMA_NAMES = ("config", "manifest", "scene")
 
 
-def _package_dir(name: str) -> Path:
+def _package_dir(name: str, pattern: str = "*.yaml") -> Path:
     path = Path(str(resources.files("vppdic") / name))
     if not path.is_dir():
         raise FileNotFoundError(f"package data folder {path} is missing: reinstall vppdic "
-                                f"(the wheel ships vppdic/{name}/*.yaml)")
+                                f"(the wheel ships vppdic/{name}/{pattern})")
     return path
 
 
@@ -56,3 +59,24 @@ def scenes_dir() -> Path:
 def scene_path(name: str, scenes: str | Path | None = None) -> Path:
     """Path of scene ``name`` (file stem) in ``scenes`` (default: the shipped scenes)."""
     return Path(scenes or scenes_dir()) / f"{name}.yaml"
+
+
+def docs_dir() -> Path:
+    """Folder of the documentation pages (``<topic>.md``), the ``docs/`` of the repository."""
+    return _package_dir("docs", "*.md")
+
+
+def doc_topics() -> list[str]:
+    """Names of the shipped documentation pages (file stems, sorted)."""
+    return sorted(p.stem for p in docs_dir().glob("*.md"))
+
+
+def doc_path(topic: str) -> Path:
+    """Path of the documentation page ``topic``; ``docs/raw-data.md``, ``raw-data.md`` and
+    ``raw-data`` all name the same page. ValueError lists the pages if there is none."""
+    name = Path(str(topic)).name
+    name = name[:-3] if name.endswith(".md") else name
+    topics = doc_topics()
+    if name not in topics:
+        raise ValueError(f"documentation page {topic!r}: expected one of {', '.join(topics)}")
+    return docs_dir() / f"{name}.md"

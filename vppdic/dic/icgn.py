@@ -305,10 +305,11 @@ def _prepare_one(s, xc, yc, h, rows, cols, nodes, fx, fy, deg, npar, min_std, hm
         return
     side = 2 * h + 1
     n = side * side
-    for j in range(side):
-        row = nodes[yc - h + j]
+    for j in range(side):  # views, so that the copy vectorises (as in _interp_subset)
+        row = nodes[yc - h + j, xc - h:xc + h + 1]
+        dst = buf[j * side:(j + 1) * side]
         for k in range(side):
-            buf[j * side + k] = row[xc - h + k]
+            dst[k] = row[k]
     m, q = _moments(buf, n)
     if h == hfull and col[s] >= 0 and yc - h >= y0 and yc + h - y0 < R.shape[0]:
         _hessian_shared(R, y0, col[s], yc, h, deg, M)
@@ -357,16 +358,19 @@ def _interp_subset(cur, xc, yc, h, deg, kind, p, px, py, g):
         dy = float(j - h)
         bx = xc + u + uy * dy
         by = yc + v + (1.0 + vy) * dy
-        o = j * side
+        # row views: indices the compiler knows are >= 0, so the stores vectorise (with
+        # px[j * side + k] the negative-index check of each store kept the loop scalar)
+        pr = px[j * side:(j + 1) * side]
+        qr = py[j * side:(j + 1) * side]
         for k in range(side):
             dx = float(k - h)
-            px[o + k] = bx + ax * dx
-            py[o + k] = by + vx * dx
+            pr[k] = bx + ax * dx
+            qr[k] = by + vx * dx
         if deg >= 2:
             for k in range(side):
                 dx = float(k - h)
-                px[o + k] += 0.5 * p[3] * dx * dx + p[4] * dx * dy + 0.5 * p[5] * dy * dy
-                py[o + k] += 0.5 * p[9] * dx * dx + p[10] * dx * dy + 0.5 * p[11] * dy * dy
+                pr[k] += 0.5 * p[3] * dx * dx + p[4] * dx * dy + 0.5 * p[5] * dy * dy
+                qr[k] += 0.5 * p[9] * dx * dx + p[10] * dx * dy + 0.5 * p[11] * dy * dy
     if deg >= 2:
         inside = True
         for i in range(side * side):

@@ -93,3 +93,16 @@ def test_prefilter_equals_scipy_spline_filter(shape):
     a = np.random.default_rng(2).uniform(size=shape)
     got = interp.coefficients(a, interp.BSPLINE3)
     assert np.max(np.abs(got - ndi.spline_filter(a, order=3, mode="mirror"))) < 1e-12
+
+
+def test_row_prefilter_of_a_row_does_not_depend_on_the_rows_beside_it():
+    """Rows are filtered in groups (interp.ROW_GROUP) whose recursions advance together; each
+    row's coefficients are bitwise those of the row filtered on its own, in every position of
+    a group and in a last, partial group."""
+    a = np.random.default_rng(5).uniform(size=(2 * interp.ROW_GROUP + 3, 97))
+    together = a.copy()
+    interp._prefilter_rows(together)
+    for r in range(a.shape[0]):
+        alone = a[r:r + 1].copy()
+        interp._prefilter_rows(alone)
+        assert np.array_equal(together[r], alone[0]), r

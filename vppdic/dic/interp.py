@@ -44,30 +44,48 @@ _SIXTH = 1.0 / 6.0
 _TWO_THIRDS = 2.0 / 3.0
 
 
+#: rows the row prefilter runs side by side: each row's recursion is a chain of dependent
+#: multiply-adds, and eight independent chains keep the core busy (7.7 -> 2.8 ms for a
+#: 2448 x 768 image on one thread, values bitwise the same)
+ROW_GROUP = 8
+
+
 @nb.njit(cache=True, parallel=True)
 def _prefilter_rows(a):
     """In-place cubic B-spline prefilter along axis 1, mirror boundary (Unser 1999), as
-    ``scipy.ndimage.spline_filter1d(order=3, mode="mirror")``."""
+    ``scipy.ndimage.spline_filter1d(order=3, mode="mirror")``; groups of ``ROW_GROUP`` rows
+    advance through their recursions together (each row's arithmetic is that of a row on
+    its own)."""
     rows, n = a.shape
     z = _Z
     zn1 = z ** (n - 1)
-    for r in nb.prange(rows):
-        c = a[r]
-        for i in range(n):
-            c[i] *= _GAIN
-        c0 = c[0] + zn1 * c[n - 1]
+    for b in nb.prange((rows + ROW_GROUP - 1) // ROW_GROUP):
+        r0 = b * ROW_GROUP
+        r1 = min(rows, r0 + ROW_GROUP)
+        for r in range(r0, r1):
+            c = a[r]
+            for i in range(n):
+                c[i] *= _GAIN
+        c0 = np.empty(ROW_GROUP)
+        for r in range(r0, r1):
+            c0[r - r0] = a[r, 0] + zn1 * a[r, n - 1]
         zi = z
         for i in range(1, n - 1):
             if abs(zi) < 1e-300:  # the remaining terms are below double precision
                 break
-            c0 += zi * (c[i] + zn1 * c[n - 1 - i])
+            for r in range(r0, r1):
+                c0[r - r0] += zi * (a[r, i] + zn1 * a[r, n - 1 - i])
             zi *= z
-        c[0] = c0 / (1.0 - zn1 * zn1)
+        for r in range(r0, r1):
+            a[r, 0] = c0[r - r0] / (1.0 - zn1 * zn1)
         for i in range(1, n):
-            c[i] += z * c[i - 1]
-        c[n - 1] = (z * c[n - 2] + c[n - 1]) * z / (z * z - 1.0)
+            for r in range(r0, r1):
+                a[r, i] += z * a[r, i - 1]
+        for r in range(r0, r1):
+            a[r, n - 1] = (z * a[r, n - 2] + a[r, n - 1]) * z / (z * z - 1.0)
         for i in range(n - 2, -1, -1):
-            c[i] = z * (c[i + 1] - c[i])
+            for r in range(r0, r1):
+                a[r, i] = z * (a[r, i + 1] - a[r, i])
 
 
 @nb.njit(cache=True, parallel=True)

@@ -44,69 +44,43 @@ _SIXTH = 1.0 / 6.0
 _TWO_THIRDS = 2.0 / 3.0
 
 
-#: rows the row prefilter runs side by side: each row's recursion is a chain of dependent
-#: multiply-adds, and eight independent chains keep the core busy (7.7 -> 2.8 ms for a
-#: 2448 x 768 image on one thread, values bitwise the same)
+#: lanes one recursion of the prefilter carries side by side: each lane's recursion is a
+#: chain of dependent multiply-adds, and independent chains keep the core busy. Rows (lanes
+#: strided in memory) run eight at a time (7.7 -> 2.8 ms for a 2448 x 768 image on one
+#: thread against one row at a time), columns (contiguous lanes, vectorised) 64 at a time.
 ROW_GROUP = 8
+COL_BLOCK = 64
 
 
 @nb.njit(cache=True, parallel=True)
-def _prefilter_rows(a):
-    """In-place cubic B-spline prefilter along axis 1, mirror boundary (Unser 1999), as
-    ``scipy.ndimage.spline_filter1d(order=3, mode="mirror")``; groups of ``ROW_GROUP`` rows
-    advance through their recursions together (each row's arithmetic is that of a row on
-    its own)."""
-    rows, n = a.shape
-    z = _Z
-    zn1 = z ** (n - 1)
-    for b in nb.prange((rows + ROW_GROUP - 1) // ROW_GROUP):
-        r0 = b * ROW_GROUP
-        r1 = min(rows, r0 + ROW_GROUP)
-        for r in range(r0, r1):
-            c = a[r]
-            for i in range(n):
-                c[i] *= _GAIN
-        c0 = np.empty(ROW_GROUP)
-        for r in range(r0, r1):
-            c0[r - r0] = a[r, 0] + zn1 * a[r, n - 1]
-        zi = z
-        for i in range(1, n - 1):
-            if abs(zi) < 1e-300:  # the remaining terms are below double precision
-                break
-            for r in range(r0, r1):
-                c0[r - r0] += zi * (a[r, i] + zn1 * a[r, n - 1 - i])
-            zi *= z
-        for r in range(r0, r1):
-            a[r, 0] = c0[r - r0] / (1.0 - zn1 * zn1)
-        for i in range(1, n):
-            for r in range(r0, r1):
-                a[r, i] += z * a[r, i - 1]
-        for r in range(r0, r1):
-            a[r, n - 1] = (z * a[r, n - 2] + a[r, n - 1]) * z / (z * z - 1.0)
-        for i in range(n - 2, -1, -1):
-            for r in range(r0, r1):
-                a[r, i] = z * (a[r, i + 1] - a[r, i])
-
-
-@nb.njit(cache=True, parallel=True)
-def _prefilter_cols(a):
-    """Same as :func:`_prefilter_rows` along axis 0, vectorised across columns in blocks."""
+def _prefilter_lanes(a, width):
+    """In-place cubic B-spline prefilter along axis 0 of ``a``, mirror boundary (Unser 1999),
+    as ``scipy.ndimage.spline_filter1d(order=3, axis=0, mode="mirror")``; the columns of
+    ``a`` (lanes) go through the recursion ``width`` at a time, each with the arithmetic it
+    would have on its own."""
     n, cols = a.shape
     z = _Z
     zn1 = z ** (n - 1)
-    nblk = (cols + 63) // 64
+    nblk = (cols + width - 1) // width
+    # the transpose of a C array (its rows filtered): the recursion axis is the contiguous one
+    along_memory = a.flags.f_contiguous
     for b in nb.prange(nblk):
-        j0 = b * 64
-        j1 = min(cols, j0 + 64)
-        for i in range(n):
+        j0 = b * width
+        j1 = min(cols, j0 + width)
+        if along_memory:  # scale the block in memory order
             for j in range(j0, j1):
-                a[i, j] *= _GAIN
+                for i in range(n):
+                    a[i, j] *= _GAIN
+        else:
+            for i in range(n):
+                for j in range(j0, j1):
+                    a[i, j] *= _GAIN
         c0 = np.empty(j1 - j0)
         for j in range(j0, j1):
             c0[j - j0] = a[0, j] + zn1 * a[n - 1, j]
         zi = z
         for i in range(1, n - 1):
-            if abs(zi) < 1e-300:
+            if abs(zi) < 1e-300:  # the remaining terms are below double precision
                 break
             for j in range(j0, j1):
                 c0[j - j0] += zi * (a[i, j] + zn1 * a[n - 1 - i, j])
@@ -121,6 +95,16 @@ def _prefilter_cols(a):
         for i in range(n - 2, -1, -1):
             for j in range(j0, j1):
                 a[i, j] = z * (a[i + 1, j] - a[i, j])
+
+
+def _prefilter_rows(a: np.ndarray) -> None:
+    """:func:`_prefilter_lanes` along axis 1 (the rows of ``a``, ``ROW_GROUP`` at a time)."""
+    _prefilter_lanes(a.T, ROW_GROUP)
+
+
+def _prefilter_cols(a: np.ndarray) -> None:
+    """:func:`_prefilter_lanes` along axis 0 (``COL_BLOCK`` columns at a time)."""
+    _prefilter_lanes(a, COL_BLOCK)
 
 
 def coefficients(image: np.ndarray, kind: int, overwrite: bool = False) -> np.ndarray:

@@ -18,10 +18,10 @@ def _title(path) -> str:
 
 def _run(args) -> int:
     if args.topic is None:
-        topics = doc_topics()
+        topics, folder = doc_topics(), docs_dir()
         width = max(map(len, topics), default=0)
         for name in topics:
-            print(f"{name:<{width}}  {_title(docs_dir() / f'{name}.md')}")
+            print(f"{name:<{width}}  {_title(folder / f'{name}.md')}")
         return 0
     path = doc_path(args.topic)
     if args.path:
